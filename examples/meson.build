@@ -1,0 +1,7 @@
+# Example and benchmark programs. They double as documentation of the API.
+vx_examples = {
+  'bench_relax': ['bench_relax.c'],
+}
+foreach name, srcs : vx_examples
+  executable(name, srcs, dependencies: [vertex_dep, m_dep], install: false)
+endforeach

@@ -1,0 +1,10 @@
+vx_public_headers = files(
+  'vertex/export.h',
+  'vertex/common.h',
+  'vertex/version.h',
+  'vertex/network.h',
+  'vertex/solver.h',
+  'vertex/continuum.h',
+)
+install_headers('vertex.h')
+install_headers(vx_public_headers, subdir: 'vertex')

@@ -1,0 +1,14 @@
+/**
+ * @file vertex.h
+ * @brief Umbrella header of libvertex: includes every public module header.
+ */
+#ifndef VERTEX_H
+#define VERTEX_H
+
+#include "vertex/common.h"
+#include "vertex/version.h"
+#include "vertex/network.h"
+#include "vertex/solver.h"
+#include "vertex/continuum.h"
+
+#endif

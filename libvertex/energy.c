@@ -1,0 +1,525 @@
+/* Work function, analytic gradient and Hessian, virial stress
+ * (physics.md sections 2-3; paper Eqs. 1 and 7). */
+#include "energy.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Unit nematic of the active stress, P = [[cos 2psi, sin 2psi],
+ * [sin 2psi, -cos 2psi]] (paper Eq. 7). */
+static void vx__active_nematic(const vx_network *net, double *pc, double *ps)
+{
+  *pc = cos(2.0 * net->mech.psi);
+  *ps = sin(2.0 * net->mech.psi);
+}
+
+/* Area and perimeter of cell c from its edge vectors (shoelace relative to
+ * the first vertex). */
+static void vx__cell_AL(const vx_network *net, size_t c, double *A, double *L)
+{
+  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+  double rx = 0, ry = 0, a = 0, p = 0, l[2];
+  for (k = 0; k < n; k++) {
+    vx__edge_vector(net, net->cell_edge[s + k], l);
+    a += rx * l[1] - l[0] * ry;
+    p += sqrt(l[0] * l[0] + l[1] * l[1]);
+    rx += l[0];
+    ry += l[1];
+  }
+  *A = 0.5 * a;
+  *L = p;
+}
+
+double vx__energy(const vx_network *net)
+{
+  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  size_t c, b;
+  vx__active_nematic(net, &pc, &ps);
+  for (c = 0; c < net->nc; c++) {
+    double A, L;
+    vx__cell_AL(net, c, &A, &L);
+    /* paper Eq. 1: area elasticity and perimeter contractility */
+    W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
+         0.5 * net->cGamma[c] * L * L;
+  }
+  for (b = 0; b < net->nb; b++) {
+    double l[2];
+    vx__bond_vector(net, (int)b, l);
+    /* paper Eq. 1: line tension */
+    W += net->tension[b] * sqrt(l[0] * l[0] + l[1] * l[1]);
+    /* paper Eq. 7: -(1/2) A Sigma_ij G_ij summed over cells equals
+     * -Sigma_a sum_b l^T P l (each bond in two cells) */
+    if (Sa != 0)
+      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+  }
+  return W;
+}
+
+double vx__energy_gradient(const vx_network *net, double *g)
+{
+  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  size_t c, b;
+  vx__active_nematic(net, &pc, &ps);
+  memset(g, 0, 2 * net->nv * sizeof(double));
+  for (c = 0; c < net->nc; c++) {
+    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+    double A, L, cA, cL, lp[2], lk[2], ep[2], lpn;
+    vx__cell_AL(net, c, &A, &L);
+    W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
+         0.5 * net->cGamma[c] * L * L;
+    cA = net->cK[c] * (A - net->cA0[c]);
+    cL = net->cGamma[c] * L;
+    /* dA/dr_k = (1/2) ((l_{k-1} + l_k)_y, -(l_{k-1} + l_k)_x);
+     * dL/dr_k = e_{k-1} - e_k */
+    vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
+    lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
+    ep[0] = lp[0] / lpn;
+    ep[1] = lp[1] / lpn;
+    for (k = 0; k < n; k++) {
+      int e = net->cell_edge[s + k], v = vx__edge_from(net, e);
+      double ln, ek[2];
+      vx__edge_vector(net, e, lk);
+      ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+      ek[0] = lk[0] / ln;
+      ek[1] = lk[1] / ln;
+      g[2 * v] += cA * 0.5 * (lp[1] + lk[1]) + cL * (ep[0] - ek[0]);
+      g[2 * v + 1] += -cA * 0.5 * (lp[0] + lk[0]) + cL * (ep[1] - ek[1]);
+      lp[0] = lk[0];
+      lp[1] = lk[1];
+      ep[0] = ek[0];
+      ep[1] = ek[1];
+    }
+  }
+  for (b = 0; b < net->nb; b++) {
+    int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
+    double l[2], len, fx, fy;
+    vx__bond_vector(net, (int)b, l);
+    len = sqrt(l[0] * l[0] + l[1] * l[1]);
+    W += net->tension[b] * len;
+    fx = net->tension[b] * l[0] / len;
+    fy = net->tension[b] * l[1] / len;
+    if (Sa != 0) {
+      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+      fx -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
+      fy -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
+    }
+    g[2 * n] += fx;
+    g[2 * n + 1] += fy;
+    g[2 * m] -= fx;
+    g[2 * m + 1] -= fy;
+  }
+  return W;
+}
+
+double vx__max_force(size_t nv, const double *g)
+{
+  double f = 0;
+  size_t v;
+  for (v = 0; v < nv; v++) {
+    double x = g[2 * v] * g[2 * v] + g[2 * v + 1] * g[2 * v + 1];
+    if (x > f || x != x) f = x;
+  }
+  return sqrt(f);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Sparsity pattern                                                        */
+
+void vx__hessian_pattern_free(vx_hessian_pattern *p)
+{
+  if (!p) return;
+  vx__free(p->colptr);
+  vx__free(p->rowind);
+  vx__free(p->cell_slot_start);
+  vx__free(p->cell_slot);
+  vx__free(p->bond_slot);
+  vx__free(p->diag_slot);
+  vx__free(p->scratch);
+  memset(p, 0, sizeof *p);
+}
+
+static int vx__cmp_u64(const void *a, const void *b)
+{
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return (x > y) - (x < y);
+}
+
+/* Slot of entry (i, j), i <= j, by binary search in column j. */
+static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
+{
+  int lo = p->colptr[j], hi = p->colptr[j + 1] - 1;
+  while (lo <= hi) {
+    int mid = (lo + hi) / 2;
+    if (p->rowind[mid] == i) return mid;
+    if (p->rowind[mid] < i) lo = mid + 1;
+    else hi = mid - 1;
+  }
+  return -1;
+}
+
+vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
+{
+  size_t nv = net->nv, npairs = 0, c, k, q, np = 0, nslots = 0;
+  uint64_t *pairs = NULL;
+  int *verts = NULL, *cnt = NULL;
+  vx_status st = VX_OK;
+
+  vx__hessian_pattern_free(p);
+  p->nv = nv;
+  p->nc = net->nc;
+  p->nb = net->nb;
+  p->ndof = 2 * nv;
+  p->max_sides = vx__max_sides(net);
+  for (c = 0; c < net->nc; c++) {
+    size_t n = net->cell_start[c + 1] - net->cell_start[c];
+    npairs += n * (n + 1) / 2;
+    nslots += 4 * n * n;
+  }
+  pairs = vx__malloc_array(npairs + nv, sizeof(uint64_t));
+  verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
+  cnt = vx__calloc(nv + 1, sizeof(int));
+  p->colptr = vx__malloc_array(2 * nv + 1, sizeof(int));
+  p->cell_slot_start = vx__malloc_array(net->nc + 1, sizeof(size_t));
+  p->cell_slot = vx__malloc_array(nslots, sizeof(int));
+  p->bond_slot = vx__malloc_array(16 * (net->nb ? net->nb : 1), sizeof(int));
+  p->diag_slot = vx__malloc_array(2 * nv, sizeof(int));
+  p->scratch = vx__malloc_array(4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
+                                sizeof(double));
+  if (!pairs || !verts || !cnt || !p->colptr || !p->cell_slot_start || !p->cell_slot ||
+      !p->bond_slot || !p->diag_slot || !p->scratch) {
+    st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
+    goto done;
+  }
+  /* vertex pairs (u <= w) sharing a cell, keyed w * nv + u; every vertex
+   * gets its diagonal pair */
+  for (k = 0; k < nv; k++) pairs[np++] = (uint64_t)k * nv + k;
+  for (c = 0; c < net->nc; c++) {
+    size_t n = vx__cell_polygon(net, c, verts, NULL), i, j;
+    for (i = 0; i < n; i++)
+      for (j = 0; j < n; j++) {
+        uint64_t u = (uint64_t)verts[i], w = (uint64_t)verts[j];
+        if (u < w) pairs[np++] = w * nv + u;
+      }
+  }
+  qsort(pairs, np, sizeof(uint64_t), vx__cmp_u64);
+  for (k = 0, q = 0; k < np; k++)
+    if (q == 0 || pairs[k] != pairs[q - 1]) pairs[q++] = pairs[k];
+  np = q;
+  /* per vertex w: number of distinct u <= w */
+  for (k = 0; k < np; k++) cnt[pairs[k] / nv]++;
+  /* column 2w has 2 (cnt - 1) + 1 rows, column 2w+1 has 2 (cnt - 1) + 2 */
+  p->colptr[0] = 0;
+  for (k = 0; k < nv; k++) {
+    p->colptr[2 * k + 1] = p->colptr[2 * k] + 2 * (cnt[k] - 1) + 1;
+    p->colptr[2 * k + 2] = p->colptr[2 * k + 1] + 2 * (cnt[k] - 1) + 2;
+  }
+  p->nnz = (size_t)p->colptr[2 * nv];
+  p->rowind = vx__malloc_array(p->nnz, sizeof(int));
+  if (!p->rowind) {
+    st = vx__fail(VX_ERR_NOMEM, "out of memory for %zu Hessian entries", p->nnz);
+    goto done;
+  }
+  {
+    size_t w = 0, start = 0;
+    for (k = 0; k <= np; k++) {
+      if (k == np || pairs[k] / nv != w) {
+        /* emit columns of vertex w from pairs[start..k) (sorted by u) */
+        int c0 = p->colptr[2 * w], c1 = p->colptr[2 * w + 1];
+        size_t t;
+        for (t = start; t < k; t++) {
+          int u = (int)(pairs[t] % nv);
+          if ((size_t)u == w) continue;
+          p->rowind[c0++] = 2 * u;
+          p->rowind[c0++] = 2 * u + 1;
+          p->rowind[c1++] = 2 * u;
+          p->rowind[c1++] = 2 * u + 1;
+        }
+        p->rowind[c0++] = (int)(2 * w);
+        p->rowind[c1++] = (int)(2 * w);
+        p->rowind[c1++] = (int)(2 * w + 1);
+        if (k == np) break;
+        w = pairs[k] / nv;
+        start = k;
+      }
+    }
+  }
+  for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);
+  /* cell slot maps: local dof a = 2 i + x, row-major (2n)^2 */
+  {
+    size_t off = 0;
+    for (c = 0; c < net->nc; c++) {
+      size_t n = vx__cell_polygon(net, c, verts, NULL), a, bb;
+      p->cell_slot_start[c] = off;
+      for (a = 0; a < 2 * n; a++)
+        for (bb = 0; bb < 2 * n; bb++) {
+          int gi = 2 * verts[a / 2] + (int)(a & 1), gj = 2 * verts[bb / 2] + (int)(bb & 1);
+          p->cell_slot[off + a * 2 * n + bb] = gi <= gj ? vx__find_slot(p, gi, gj) : -1;
+        }
+      off += 4 * n * n;
+    }
+    p->cell_slot_start[net->nc] = off;
+  }
+  for (k = 0; k < net->nb; k++) {
+    int dof[4], a, bb;
+    dof[0] = 2 * net->bond_v[2 * k];
+    dof[1] = dof[0] + 1;
+    dof[2] = 2 * net->bond_v[2 * k + 1];
+    dof[3] = dof[2] + 1;
+    for (a = 0; a < 4; a++)
+      for (bb = 0; bb < 4; bb++)
+        p->bond_slot[16 * k + 4 * a + bb] =
+            dof[a] <= dof[bb] ? vx__find_slot(p, dof[a], dof[bb]) : -1;
+  }
+  p->topology_version = net->topology_version;
+  p->owner = net;
+done:
+  vx__free(pairs);
+  vx__free(verts);
+  vx__free(cnt);
+  if (st != VX_OK) vx__hessian_pattern_free(p);
+  return st;
+}
+
+/* ---------------------------------------------------------------------- */
+/* Hessian assembly                                                        */
+
+double vx__hessian_assemble(const vx_network *net, vx_hessian_pattern *p, double *values,
+                            double *g, int gauss_newton)
+{
+  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  size_t c, b;
+  double *blk = p->scratch;
+  double *dA, *dL;
+  vx__active_nematic(net, &pc, &ps);
+  memset(values, 0, p->nnz * sizeof(double));
+  memset(g, 0, 2 * net->nv * sizeof(double));
+  for (c = 0; c < net->nc; c++) {
+    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k, a, bb, N = 2 * n;
+    double A, L, K = net->cK[c], Gm = net->cGamma[c], cA, cL, lp[2], lk[2], ep[2], lpn;
+    const int *slot = p->cell_slot + p->cell_slot_start[c];
+    dA = blk + N * N;
+    dL = dA + N;
+    vx__cell_AL(net, c, &A, &L);
+    W += 0.5 * K * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * Gm * L * L;
+    cA = K * (A - net->cA0[c]);
+    cL = Gm * L;
+    memset(blk, 0, N * N * sizeof(double));
+    vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
+    lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
+    ep[0] = lp[0] / lpn;
+    ep[1] = lp[1] / lpn;
+    for (k = 0; k < n; k++) {
+      int e = net->cell_edge[s + k];
+      size_t kn = (k + 1 == n) ? 0 : k + 1;
+      double ln, ek[2], M[3];
+      vx__edge_vector(net, e, lk);
+      ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+      ek[0] = lk[0] / ln;
+      ek[1] = lk[1] / ln;
+      dA[2 * k] = 0.5 * (lp[1] + lk[1]);
+      dA[2 * k + 1] = -0.5 * (lp[0] + lk[0]);
+      dL[2 * k] = ep[0] - ek[0];
+      dL[2 * k + 1] = ep[1] - ek[1];
+      /* second derivative of the perimeter: (I - e e^T)/l on edge k */
+      M[0] = (1 - ek[0] * ek[0]) / ln;
+      M[1] = -ek[0] * ek[1] / ln;
+      M[2] = (1 - ek[1] * ek[1]) / ln;
+      {
+        size_t r0 = 2 * k, r1 = 2 * kn;
+        double f = cL; /* Gamma L d2L (PSD for L > 0: kept in Gauss-Newton) */
+        blk[r0 * N + r0] += f * M[0];
+        blk[r0 * N + r0 + 1] += f * M[1];
+        blk[(r0 + 1) * N + r0] += f * M[1];
+        blk[(r0 + 1) * N + r0 + 1] += f * M[2];
+        blk[r1 * N + r1] += f * M[0];
+        blk[r1 * N + r1 + 1] += f * M[1];
+        blk[(r1 + 1) * N + r1] += f * M[1];
+        blk[(r1 + 1) * N + r1 + 1] += f * M[2];
+        blk[r0 * N + r1] -= f * M[0];
+        blk[r0 * N + r1 + 1] -= f * M[1];
+        blk[(r0 + 1) * N + r1] -= f * M[1];
+        blk[(r0 + 1) * N + r1 + 1] -= f * M[2];
+        blk[r1 * N + r0] -= f * M[0];
+        blk[r1 * N + r0 + 1] -= f * M[1];
+        blk[(r1 + 1) * N + r0] -= f * M[1];
+        blk[(r1 + 1) * N + r0 + 1] -= f * M[2];
+        if (!gauss_newton) {
+          /* K (A - A0) d2A: d2A/dx_k dy_{k+1} = +1/2, d2A/dy_k dx_{k+1} = -1/2 */
+          double h = 0.5 * cA;
+          blk[r0 * N + r1 + 1] += h;
+          blk[(r1 + 1) * N + r0] += h;
+          blk[(r0 + 1) * N + r1] -= h;
+          blk[r1 * N + r0 + 1] -= h;
+        }
+      }
+      lp[0] = lk[0];
+      lp[1] = lk[1];
+      ep[0] = ek[0];
+      ep[1] = ek[1];
+    }
+    for (a = 0; a < N; a++) {
+      int v = vx__edge_from(net, net->cell_edge[s + a / 2]);
+      g[2 * v + (a & 1)] += cA * dA[a] + cL * dL[a];
+      for (bb = 0; bb < N; bb++) {
+        int sl = slot[a * N + bb];
+        if (sl >= 0)
+          values[sl] += blk[a * N + bb] + K * dA[a] * dA[bb] + Gm * dL[a] * dL[bb];
+      }
+    }
+  }
+  for (b = 0; b < net->nb; b++) {
+    int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1], a, bb;
+    double l[2], len, lam = net->tension[b], e0, e1, fx, fy, Hb[2][2], loc[4][4];
+    const int *slot = p->bond_slot + 16 * b;
+    vx__bond_vector(net, (int)b, l);
+    len = sqrt(l[0] * l[0] + l[1] * l[1]);
+    e0 = l[0] / len;
+    e1 = l[1] / len;
+    W += lam * len;
+    fx = lam * e0;
+    fy = lam * e1;
+    /* Lambda d2l = Lambda (I - e e^T)/l */
+    {
+      double lh = (gauss_newton && lam < 0) ? 0 : lam / len;
+      Hb[0][0] = lh * (1 - e0 * e0);
+      Hb[0][1] = Hb[1][0] = -lh * e0 * e1;
+      Hb[1][1] = lh * (1 - e1 * e1);
+    }
+    if (Sa != 0) {
+      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+      fx -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
+      fy -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
+      if (!gauss_newton) {
+        /* d2/dl2 of -Sa l^T P l = -2 Sa P */
+        Hb[0][0] -= 2.0 * Sa * pc;
+        Hb[0][1] -= 2.0 * Sa * ps;
+        Hb[1][0] -= 2.0 * Sa * ps;
+        Hb[1][1] += 2.0 * Sa * pc;
+      }
+    }
+    g[2 * n] += fx;
+    g[2 * n + 1] += fy;
+    g[2 * m] -= fx;
+    g[2 * m + 1] -= fy;
+    for (a = 0; a < 2; a++)
+      for (bb = 0; bb < 2; bb++) {
+        loc[a][bb] = Hb[a][bb];
+        loc[2 + a][2 + bb] = Hb[a][bb];
+        loc[a][2 + bb] = -Hb[a][bb];
+        loc[2 + a][bb] = -Hb[a][bb];
+      }
+    for (a = 0; a < 4; a++)
+      for (bb = 0; bb < 4; bb++)
+        if (slot[4 * a + bb] >= 0) values[slot[4 * a + bb]] += loc[a][bb];
+  }
+  return W;
+}
+
+/* ---------------------------------------------------------------------- */
+/* Stress                                                                  */
+
+void vx__stress(const vx_network *net, double s[4])
+{
+  /* Sigma_ij = (1/A_box) dW/dF_ij at F = I for l -> F l (physics.md 3):
+   * sum_a K_a (A_a - A0_a) A_a delta_ij + sum_b T_b l_i l_j / l
+   * - 2 Sigma_a sum_b (P l)_i l_j, with T_b = Lambda_b + Gamma (L_a + L_b). */
+  double pc, ps, Sa = net->mech.Sigma_a, iso = 0;
+  size_t c, b, k;
+  vx__active_nematic(net, &pc, &ps);
+  s[0] = s[1] = s[2] = s[3] = 0;
+  for (c = 0; c < net->nc; c++) {
+    size_t st = net->cell_start[c], n = net->cell_start[c + 1] - st;
+    double A, L;
+    vx__cell_AL(net, c, &A, &L);
+    iso += net->cK[c] * (A - net->cA0[c]) * A;
+    /* perimeter term: Gamma_a L_a sum_{edges of a} l_i l_j / l */
+    for (k = 0; k < n; k++) {
+      double l[2], len, f;
+      vx__edge_vector(net, net->cell_edge[st + k], l);
+      len = sqrt(l[0] * l[0] + l[1] * l[1]);
+      f = net->cGamma[c] * L / len;
+      s[0] += f * l[0] * l[0];
+      s[1] += f * l[0] * l[1];
+      s[2] += f * l[1] * l[0];
+      s[3] += f * l[1] * l[1];
+    }
+  }
+  for (b = 0; b < net->nb; b++) {
+    double l[2], len, f, Pl0, Pl1;
+    vx__bond_vector(net, (int)b, l);
+    len = sqrt(l[0] * l[0] + l[1] * l[1]);
+    f = net->tension[b] / len;
+    s[0] += f * l[0] * l[0];
+    s[1] += f * l[0] * l[1];
+    s[2] += f * l[1] * l[0];
+    s[3] += f * l[1] * l[1];
+    if (Sa != 0) {
+      Pl0 = pc * l[0] + ps * l[1];
+      Pl1 = ps * l[0] - pc * l[1];
+      s[0] -= 2.0 * Sa * Pl0 * l[0];
+      s[1] -= 2.0 * Sa * Pl0 * l[1];
+      s[2] -= 2.0 * Sa * Pl1 * l[0];
+      s[3] -= 2.0 * Sa * Pl1 * l[1];
+    }
+  }
+  s[0] += iso;
+  s[3] += iso;
+  {
+    double Abox = vx__box_area(net);
+    for (k = 0; k < 4; k++) s[k] /= Abox;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+/* Public wrappers                                                         */
+
+double vx_network_energy(const vx_network *net)
+{
+  if (!net) return NAN;
+  return vx__energy(net);
+}
+
+vx_status vx_network_gradient(const vx_network *net, double *grad)
+{
+  if (!net || !grad) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_gradient: NULL argument");
+  vx__energy_gradient(net, grad);
+  return VX_OK;
+}
+
+double vx_network_max_force(const vx_network *net)
+{
+  double *g, f;
+  if (!net) return NAN;
+  g = vx__malloc_array(2 * net->nv, sizeof(double));
+  if (!g) return NAN;
+  vx__energy_gradient(net, g);
+  f = vx__max_force(net->nv, g);
+  vx__free(g);
+  return f;
+}
+
+vx_status vx_network_stress(const vx_network *net, vx_tensor *stress)
+{
+  double s[4];
+  if (!net || !stress) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_stress: NULL argument");
+  vx__stress(net, s);
+  stress->xx = s[0];
+  stress->xy = s[1];
+  stress->yx = s[2];
+  stress->yy = s[3];
+  return VX_OK;
+}
+
+vx_status vx_network_shear_stress(const vx_network *net, vx_nematic *shear)
+{
+  double s[4];
+  if (!net || !shear)
+    return vx__fail(VX_ERR_INVALID_ARG, "vx_network_shear_stress: NULL argument");
+  vx__stress(net, s);
+  /* physics.md section 3: Sigma~xx = (Sxx - Syy)/2, Sigma~xy symmetric part */
+  shear->xx = 0.5 * (s[0] - s[3]);
+  shear->xy = 0.5 * (s[1] + s[2]);
+  return VX_OK;
+}

@@ -1,0 +1,43 @@
+/* Status strings and the thread-local error message. */
+#include "internal.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+static _Thread_local char vx_error_message[512];
+
+const char *vx_status_string(vx_status status)
+{
+  switch (status) {
+  case VX_OK: return "success";
+  case VX_ERR_NOMEM: return "out of memory";
+  case VX_ERR_INVALID_ARG: return "invalid argument";
+  case VX_ERR_TOPOLOGY: return "invalid network topology";
+  case VX_ERR_NOT_CONVERGED: return "not converged";
+  case VX_ERR_NUMERIC: return "numerical failure";
+  case VX_ERR_IO: return "input/output error";
+  case VX_ERR_FORMAT: return "malformed file";
+  case VX_ERR_VERSION: return "unsupported file version";
+  case VX_ERR_NO_STABLE_STATE: return "no stable steady state";
+  case VX_ERR_UNSUPPORTED: return "unsupported";
+  }
+  return "unknown status";
+}
+
+const char *vx_last_error(void) { return vx_error_message; }
+
+vx_status vx__fail(vx_status status, const char *fmt, ...)
+{
+  /* format into a local buffer first: callers may pass vx_last_error() as
+   * an argument to prefix context to the previous message */
+  char buf[sizeof vx_error_message];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  memcpy(vx_error_message, buf, sizeof buf);
+  return status;
+}
+
+const char *vx_version(void) { return VX_VERSION_STRING; }

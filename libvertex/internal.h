@@ -1,0 +1,38 @@
+/* Private helpers shared by all modules of libvertex (not installed). */
+#ifndef VX_INTERNAL_H
+#define VX_INTERNAL_H
+
+#include <stddef.h>
+#include "vertex/common.h"
+#include "vertex/network.h"
+#include "vertex/solver.h"
+#include "vertex/version.h"
+
+#define VX_STR2(x) #x
+#define VX_STR(x) VX_STR2(x)
+#define VX_VERSION_STRING \
+  VX_STR(VX_VERSION_MAJOR) "." VX_STR(VX_VERSION_MINOR) "." VX_STR(VX_VERSION_PATCH)
+
+#if defined(__GNUC__)
+#define VX_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define VX_PRINTF(a, b)
+#endif
+
+/* Set the thread-local message and return status (never VX_OK). */
+vx_status vx__fail(vx_status status, const char *fmt, ...) VX_PRINTF(2, 3);
+
+/* Allocation wrappers: every allocation of the library goes through these,
+ * so that the fault-injection build can fail allocation number k. */
+void *vx__malloc(size_t size);
+void *vx__calloc(size_t n, size_t size);
+void *vx__realloc(void *p, size_t size);
+void vx__free(void *p);
+/* Array helpers with overflow check; return NULL on failure. */
+void *vx__malloc_array(size_t n, size_t size);
+void *vx__realloc_array(void *p, size_t n, size_t size);
+
+/* Wall clock in seconds (monotonic). */
+double vx__now(void);
+
+#endif

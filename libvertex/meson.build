@@ -1,0 +1,44 @@
+vx_sources = files(
+  'error.c',
+  'alloc.c',
+  'network.c',
+  'energy.c',
+  'io.c',
+  'newton.c',
+  'solver.c',
+  'fire.c',
+  'gslmin.c',
+  'continuum.c',
+)
+
+vx_c_args = ['-DVX_BUILDING_LIBRARY']
+if get_option('fault_injection')
+  vx_c_args += '-DVX_FAULT_INJECTION'
+endif
+
+vx_version_script = meson.current_source_dir() / 'libvertex.map'
+
+libvertex = library('vertex', vx_sources,
+  include_directories: inc,
+  c_args: vx_c_args,
+  gnu_symbol_visibility: 'hidden',
+  link_args: ['-Wl,--version-script=' + vx_version_script],
+  link_depends: vx_version_script,
+  dependencies: [gsl_dep, cholmod_dep, m_dep],
+  version: meson.project_version(),
+  soversion: vx_soversion,
+  install: true)
+
+vertex_dep = declare_dependency(link_with: libvertex, include_directories: inc)
+meson.override_dependency('vertex', vertex_dep)
+
+# The same sources as a static library with every symbol visible, for the
+# white-box tests (Hessian, pattern, internals). Not installed.
+libvertex_internal = static_library('vertex_internal', vx_sources,
+  include_directories: inc,
+  c_args: vx_c_args,
+  dependencies: [gsl_dep, cholmod_dep, m_dep],
+  install: false)
+vertex_internal_dep = declare_dependency(link_with: libvertex_internal,
+  include_directories: [inc, include_directories('.')],
+  dependencies: [gsl_dep, cholmod_dep, m_dep])

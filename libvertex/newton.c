@@ -1,0 +1,468 @@
+/* Newton's method with the sparse analytic Hessian factored by CHOLMOD
+ * (solver.md, "Newton design"). */
+#include "solver_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#define VX_NEWTON_DEFAULT_ITER 200
+/* Floor shift sigma_min relative to mean(H_ii): lifts the two translation
+ * zero modes without changing converged steps (solver.md). */
+#define VX_NEWTON_SIGMA_MIN 1e-10
+/* Shift after a failed factorization: max(4 tau, this * mean(H_ii)). */
+#define VX_NEWTON_SHIFT_RESTART 1e-3
+/* Above this shift (relative to mean(H_ii)) Newton falls back to FIRE. */
+#define VX_NEWTON_SHIFT_MAX 1e6
+#define VX_NEWTON_ARMIJO 1e-4       /* Armijo constant c1 */
+#define VX_NEWTON_STEP_CAP 0.5      /* max vertex displacement / mean bond length */
+#define VX_NEWTON_ROUNDOFF 1e3      /* |predicted dW| < this eps |W|: round-off regime */
+#define VX_NEWTON_MAX_BACKTRACK 40  /* halvings in one line search */
+#define VX_NEWTON_FIRE_BURST 500    /* FIRE steps in one fallback burst */
+#define VX_NEWTON_MAX_FALLBACKS 5   /* FIRE bursts or saddle escapes per relaxation */
+#define VX_NEWTON_INVERSE_ITER 30   /* inverse iterations for negative curvature */
+#define VX_NEWTON_SADDLE_STEP 0.05  /* saddle escape: displacement / mean bond length */
+
+static vx_status vx__cholmod_status(vx_solver *s, const char *what)
+{
+  int st = s->cm.status;
+  if (st == CHOLMOD_OUT_OF_MEMORY)
+    return vx__fail(VX_ERR_NOMEM, "CHOLMOD ran out of memory in %s", what);
+  return vx__fail(VX_ERR_NUMERIC, "CHOLMOD failed in %s (status %d)", what, st);
+}
+
+void vx__newton_free(vx_solver *s)
+{
+  if (s->cm_started) {
+    if (s->L) cholmod_free_factor(&s->L, &s->cm);
+    if (s->A) cholmod_free_sparse(&s->A, &s->cm);
+    if (s->B) cholmod_free_dense(&s->B, &s->cm);
+    if (s->X) cholmod_free_dense(&s->X, &s->cm);
+    if (s->Y) cholmod_free_dense(&s->Y, &s->cm);
+    if (s->E) cholmod_free_dense(&s->E, &s->cm);
+    cholmod_finish(&s->cm);
+    s->cm_started = 0;
+  }
+  vx__hessian_pattern_free(&s->pat);
+  vx__free(s->perm);
+  s->perm = NULL;
+  s->perm_n = 0;
+  s->pat_hash = 0;
+}
+
+static vx_status vx__newton_start(vx_solver *s)
+{
+  if (s->cm_started) return VX_OK;
+  if (!cholmod_start(&s->cm)) return vx__fail(VX_ERR_NUMERIC, "cholmod_start failed");
+  s->cm_started = 1;
+  s->cm.print = 0;             /* the library never prints */
+  s->cm.error_handler = NULL;  /* errors are read from cm.status */
+  s->cm.final_ll = 1;          /* LL': simplicial LDL' hides indefiniteness */
+  s->cm.supernodal = CHOLMOD_AUTO;
+  s->cm.quick_return_if_not_posdef = 1;
+  return VX_OK;
+}
+
+/* Symbolic analysis of the current pattern, with the chosen ordering. */
+static vx_status vx__newton_analyze(vx_solver *s, vx_relax_stats *st)
+{
+  double t0 = vx__now();
+  size_t n = s->pat.ndof;
+  s->factor_ok = 0;
+  if (s->L) cholmod_free_factor(&s->L, &s->cm);
+  s->cm.nmethods = 1;
+  s->cm.postorder = 1;
+  if (s->opt.reuse_ordering && s->perm && s->perm_n == n) {
+    s->cm.method[0].ordering = CHOLMOD_GIVEN;
+    s->L = cholmod_analyze_p(s->A, s->perm, NULL, 0, &s->cm);
+  } else {
+    switch (s->opt.ordering) {
+    case VX_ORDERING_METIS: s->cm.method[0].ordering = CHOLMOD_METIS; break;
+    case VX_ORDERING_NATURAL: s->cm.method[0].ordering = CHOLMOD_NATURAL; break;
+    case VX_ORDERING_AUTO: s->cm.nmethods = 0; break;
+    case VX_ORDERING_AMD:
+    default: s->cm.method[0].ordering = CHOLMOD_AMD; break;
+    }
+    s->L = cholmod_analyze(s->A, &s->cm);
+    if (!s->L && s->opt.ordering == VX_ORDERING_METIS) {
+      /* METIS not compiled into this CHOLMOD: AMD */
+      s->cm.method[0].ordering = CHOLMOD_AMD;
+      s->L = cholmod_analyze(s->A, &s->cm);
+    }
+  }
+  st->seconds_analysis += vx__now() - t0;
+  if (!s->L) return vx__cholmod_status(s, "cholmod_analyze");
+  st->analyses++;
+  if (s->L->Perm) {
+    int *q = vx__realloc_array(s->perm, n, sizeof(int));
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory saving the ordering");
+    memcpy(q, s->L->Perm, n * sizeof(int));
+    s->perm = q;
+    s->perm_n = n;
+  }
+  return VX_OK;
+}
+
+/* Make the pattern, matrix and analysis match the network's topology. */
+static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats *st)
+{
+  unsigned long long h = vx__topology_hash(net);
+  vx_status r;
+  size_t n = 2 * net->nv;
+  if (s->A && s->pat_hash == h && s->pat.ndof == n) return VX_OK;
+  s->factor_ok = 0;
+  if (s->L) cholmod_free_factor(&s->L, &s->cm);
+  if (s->A) cholmod_free_sparse(&s->A, &s->cm);
+  s->pat_hash = 0;
+  {
+    double t0 = vx__now();
+    r = vx__hessian_pattern_build(net, &s->pat);
+    st->seconds_assembly += vx__now() - t0;
+  }
+  if (r != VX_OK) return r;
+  s->A = cholmod_allocate_sparse(n, n, s->pat.nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
+  if (!s->A) return vx__cholmod_status(s, "cholmod_allocate_sparse");
+  memcpy(s->A->p, s->pat.colptr, (n + 1) * sizeof(int));
+  memcpy(s->A->i, s->pat.rowind, s->pat.nnz * sizeof(int));
+  if (!s->B || s->B->nrow != n) {
+    if (s->B) cholmod_free_dense(&s->B, &s->cm);
+    if (s->X) cholmod_free_dense(&s->X, &s->cm);
+    if (s->Y) cholmod_free_dense(&s->Y, &s->cm);
+    if (s->E) cholmod_free_dense(&s->E, &s->cm);
+    s->B = cholmod_zeros(n, 1, CHOLMOD_REAL, &s->cm);
+    if (!s->B) return vx__cholmod_status(s, "cholmod_zeros");
+  }
+  if ((r = vx__newton_analyze(s, st)) != VX_OK) return r;
+  s->pat_hash = h;
+  return VX_OK;
+}
+
+/* Factorize H + tau I. Returns 1 if positive definite, 0 if not, -1 on a
+ * CHOLMOD error (status set). */
+static int vx__newton_factor(vx_solver *s, double tau, vx_relax_stats *st, vx_status *err)
+{
+  double beta[2] = {tau, 0}, t0 = vx__now();
+  int ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
+  st->seconds_factorize += vx__now() - t0;
+  st->factorizations++;
+  s->factor_ok = 0;
+  if (s->cm.status == CHOLMOD_NOT_POSDEF || (ok && s->L->minor < s->L->n)) return 0;
+  if (!ok || s->cm.status < 0) {
+    *err = vx__cholmod_status(s, "cholmod_factorize_p");
+    return -1;
+  }
+  s->factor_ok = 1;
+  return 1;
+}
+
+/* x = (H + tau I)^-1 b with the current factor. */
+static vx_status vx__newton_solve(vx_solver *s, const double *b, double *x, size_t n,
+                                  vx_relax_stats *st)
+{
+  double t0 = vx__now();
+  int ok;
+  memcpy(s->B->x, b, n * sizeof(double));
+  ok = cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm);
+  st->seconds_solve += vx__now() - t0;
+  if (!ok || !s->X) return vx__cholmod_status(s, "cholmod_solve2");
+  memcpy(x, s->X->x, n * sizeof(double));
+  return VX_OK;
+}
+
+/* y = H x with H stored as its upper triangle (CSC). */
+static void vx__sym_matvec(const vx_hessian_pattern *p, const double *val, const double *x,
+                           double *y)
+{
+  size_t j;
+  memset(y, 0, p->ndof * sizeof(double));
+  for (j = 0; j < p->ndof; j++) {
+    int k;
+    for (k = p->colptr[j]; k < p->colptr[j + 1]; k++) {
+      int i = p->rowind[k];
+      y[i] += val[k] * x[j];
+      if ((size_t)i != j) y[j] += val[k] * x[i];
+    }
+  }
+}
+
+static double vx__dot(size_t n, const double *a, const double *b)
+{
+  double s = 0;
+  size_t i;
+  for (i = 0; i < n; i++) s += a[i] * b[i];
+  return s;
+}
+
+/* Mean bond length, the length scale of step caps. */
+static double vx__mean_bond(const vx_network *net)
+{
+  double sum = 0, l[2];
+  size_t b;
+  for (b = 0; b < net->nb; b++) {
+    vx__bond_vector(net, (int)b, l);
+    sum += hypot(l[0], l[1]);
+  }
+  return net->nb ? sum / (double)net->nb : 1.0;
+}
+
+/* Largest alpha <= 1 such that alpha p moves no vertex by more than
+ * frac times the mean bond length. The cap is global, not per bond: a
+ * per-bond cap would let the shortest bond of the network throttle every
+ * step, while the line search already rejects steps that invert a cell. */
+static double vx__step_cap(const vx_network *net, const double *p, double frac)
+{
+  double a = 1.0, lim = frac * vx__mean_bond(net);
+  size_t v;
+  for (v = 0; v < net->nv; v++) {
+    double d = hypot(p[2 * v], p[2 * v + 1]);
+    if (d * a > lim) a = lim / d;
+  }
+  return a;
+}
+
+/* Negative-curvature direction of H by inverse iteration with the factor
+ * of H + tau I (tau just large enough to be positive definite): the
+ * eigenvector of the most negative eigenvalue dominates. Returns the
+ * Rayleigh quotient v^T H v / v^T v, v in s->v. */
+static double vx__negative_curvature(vx_solver *s, vx_network *net, double tau,
+                                     vx_relax_stats *st, vx_status *err)
+{
+  size_t n = 2 * net->nv, i;
+  int it;
+  double *v = s->v, *w = s->p, nrm;
+  *err = VX_OK;
+  /* deterministic start vector */
+  for (i = 0; i < n; i++) v[i] = sin(1.0 + 12.9898 * (double)i) + 0.5 * cos(3.3 * (double)i);
+  vx__remove_mean(net->nv, v);
+  for (it = 0; it < VX_NEWTON_INVERSE_ITER; it++) {
+    nrm = sqrt(vx__dot(n, v, v));
+    for (i = 0; i < n; i++) v[i] /= nrm;
+    if ((*err = vx__newton_solve(s, v, w, n, st)) != VX_OK) return 0;
+    vx__remove_mean(net->nv, w);
+    memcpy(v, w, n * sizeof(double));
+  }
+  nrm = sqrt(vx__dot(n, v, v));
+  for (i = 0; i < n; i++) v[i] /= nrm;
+  vx__sym_matvec(&s->pat, s->A->x, v, w);
+  (void)tau;
+  return vx__dot(n, v, w);
+}
+
+/* Inexact Newton step with a lagged factor: solve (H + sigma I) x = b
+ * (b mean-free) by conjugate gradients preconditioned with the last
+ * Cholesky factor, to relative residual eta. Returns 1 on success, 0 when
+ * CG meets non-positive curvature or needs more than maxit iterations (the
+ * caller refactors), -1 on a CHOLMOD error. */
+static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, double sigma,
+                          double eta, int maxit, vx_relax_stats *st, vx_status *err)
+{
+  size_t n = 2 * nv, i;
+  double *r = s->r, *z = s->z, *p = s->v, *q = s->q, rz, bn, t0;
+  int it;
+  *err = VX_OK;
+  memset(x, 0, n * sizeof(double));
+  memcpy(r, b, n * sizeof(double));
+  bn = sqrt(vx__dot(n, b, b));
+  if (bn == 0) return 1;
+  if ((*err = vx__newton_solve(s, r, z, n, st)) != VX_OK) return -1;
+  vx__remove_mean(nv, z);
+  memcpy(p, z, n * sizeof(double));
+  rz = vx__dot(n, r, z);
+  for (it = 0; it < maxit; it++) {
+    double pq, alpha, rn, rz1, beta;
+    t0 = vx__now();
+    vx__sym_matvec(&s->pat, s->A->x, p, q);
+    for (i = 0; i < n; i++) q[i] += sigma * p[i];
+    st->seconds_solve += vx__now() - t0;
+    st->pcg_iterations++;
+    pq = vx__dot(n, p, q);
+    if (!(pq > 0)) return 0; /* non-positive curvature: needs a shifted factor */
+    alpha = rz / pq;
+    for (i = 0; i < n; i++) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    rn = sqrt(vx__dot(n, r, r));
+    if (rn <= eta * bn) return 1;
+    if ((*err = vx__newton_solve(s, r, z, n, st)) != VX_OK) return -1;
+    vx__remove_mean(nv, z);
+    rz1 = vx__dot(n, r, z);
+    beta = rz1 / rz;
+    rz = rz1;
+    for (i = 0; i < n; i++) p[i] = z[i] + beta * p[i];
+  }
+  return 0;
+}
+
+vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
+{
+  size_t n = 2 * net->nv, nv = net->nv, i;
+  int max_iter = s->opt.max_iterations > 0 ? s->opt.max_iterations : VX_NEWTON_DEFAULT_ITER;
+  double ftol = s->opt.force_tolerance, *x = net->pos, *g = s->g, *p = s->p, *x0 = s->x0;
+  double tau = 0, sigma_min = 0, meandiag = 0, fbest = INFINITY, W = 0, fmx = INFINITY;
+  int it, ls_fail = 0, fallbacks = 0, indefinite = 0;
+  vx_status r;
+  const char *why = "iteration limit reached";
+
+  if (n == 0) return VX_OK;
+  if ((r = vx__newton_start(s)) != VX_OK) return r;
+  if ((r = vx__newton_prepare(s, net, st)) != VX_OK) return r;
+  memcpy(s->xbest, x, n * sizeof(double));
+
+  for (it = 0; it < max_iter; it++) {
+    double slope, alpha, Wt, pp, cap;
+    int pd, k;
+    {
+      double t0 = vx__now();
+      W = vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
+      st->seconds_assembly += vx__now() - t0;
+    }
+    fmx = vx__max_force(nv, g);
+    if (!isfinite(W) || !isfinite(fmx)) {
+      memcpy(x, s->xbest, n * sizeof(double));
+      return vx__fail(VX_ERR_NUMERIC, "Newton: non-finite energy or force at iteration %d", it);
+    }
+    if (fmx < fbest) {
+      fbest = fmx;
+      memcpy(s->xbest, x, n * sizeof(double));
+    }
+    {
+      double sd = 0;
+      const double *val = s->A->x;
+      for (i = 0; i < n; i++) sd += val[s->pat.diag_slot[i]];
+      meandiag = fabs(sd) / (double)n;
+      if (meandiag == 0) meandiag = 1;
+      sigma_min = VX_NEWTON_SIGMA_MIN * meandiag;
+      if (tau < sigma_min) tau = sigma_min;
+    }
+    if (fmx < ftol) {
+      /* saddle check: H + sigma_min I must be positive definite */
+      double lam;
+      if (!s->opt.saddle_check || fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
+      if (s->opt.saddle_check == 1 && !indefinite && !st->fallbacks) break;
+      pd = vx__newton_factor(s, sigma_min, st, &r);
+      if (pd < 0) return r;
+      if (pd) break;
+      /* find the shift that makes it definite, then the direction */
+      tau = VX_NEWTON_SHIFT_RESTART * meandiag;
+      while ((pd = vx__newton_factor(s, tau, st, &r)) == 0 &&
+             tau < VX_NEWTON_SHIFT_MAX * meandiag)
+        tau *= 4;
+      if (pd < 0) return r;
+      if (!pd) break;
+      lam = vx__negative_curvature(s, net, tau, st, &r);
+      if (r != VX_OK) return r;
+      if (!(lam < -sigma_min)) break; /* zero modes only: a true minimum */
+      st->fallbacks |= VX_FALLBACK_SADDLE;
+      fallbacks++;
+      {
+        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP);
+        /* the move along negative curvature lowers W to second order */
+        double *v = s->v, sgn = vx__dot(n, g, v) > 0 ? -1 : 1;
+        for (i = 0; i < n; i++) x[i] += sgn * a * v[i];
+      }
+      fbest = INFINITY;
+      tau = sigma_min;
+      continue;
+    }
+
+    for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
+    vx__remove_mean(nv, s->gtmp);
+    pd = 0;
+    if (s->opt.lagged_factor && s->factor_ok && s->opt.max_pcg_iterations > 0) {
+      /* inexact Newton with forcing term eta = min(0.1, f_max) keeps the
+       * convergence quadratic (Dembo, Eisenstat & Steihaug 1982) */
+      pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma_min, fmin(0.1, fmx),
+                          s->opt.max_pcg_iterations, st, &r);
+      if (pd < 0) return r;
+      if (pd) tau = sigma_min;
+    }
+    if (!pd) {
+      /* factorize H + tau I, growing tau on NOT_POSDEF (solver.md step 2) */
+      for (;;) {
+        pd = vx__newton_factor(s, tau, st, &r);
+        if (pd < 0) return r;
+        if (pd) break;
+        st->fallbacks |= VX_FALLBACK_SHIFT;
+        indefinite = 1;
+        tau = fmax(4 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
+        if (tau > VX_NEWTON_SHIFT_MAX * meandiag) break;
+      }
+      if (!pd) {
+        why = "Hessian shift exceeded its limit";
+        goto fire_fallback;
+      }
+      if (tau > sigma_min) indefinite = 1;
+      if ((r = vx__newton_solve(s, s->gtmp, p, n, st)) != VX_OK) return r;
+    }
+    vx__remove_mean(nv, p);
+    slope = vx__dot(n, g, p);
+    pp = vx__dot(n, p, p);
+    if (!(slope < 0)) {
+      tau = fmax(4 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
+      st->fallbacks |= VX_FALLBACK_SHIFT;
+      s->factor_ok = 0; /* force a fresh, shifted factorization */
+      continue;
+    }
+    /* step cap, then backtracking Armijo line search on W (steps 3-4) */
+    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP);
+    memcpy(x0, x, n * sizeof(double));
+    alpha = cap;
+    for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
+      int roundoff = fabs(alpha * slope) < VX_NEWTON_ROUNDOFF * DBL_EPSILON * fabs(W);
+      for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
+      if (!(vx__min_cell_area(net, NULL) > 0)) continue;
+      if (roundoff) {
+        /* below round-off the energy cannot rank steps: accept on force */
+        double ft;
+        vx__energy_gradient(net, s->gtmp);
+        ft = vx__max_force(nv, s->gtmp);
+        if (ft < fmx) {
+          st->fallbacks |= VX_FALLBACK_ROUNDOFF;
+          break;
+        }
+        continue;
+      }
+      Wt = vx__energy(net);
+      if (Wt <= W + VX_NEWTON_ARMIJO * alpha * slope) break;
+    }
+    if (k == VX_NEWTON_MAX_BACKTRACK) {
+      memcpy(x, x0, n * sizeof(double));
+      if (++ls_fail >= 3) {
+        why = "line search failed repeatedly";
+        goto fire_fallback;
+      }
+      tau = fmax(16 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
+      continue;
+    }
+    ls_fail = 0;
+    /* Levenberg-Marquardt update of the shift from the model quality
+     * (step 5): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
+    {
+      double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
+      double act = vx__energy(net) - W;
+      double rho = pred != 0 ? act / pred : 1;
+      if (rho > 0.25 && k == 0) tau = fmax(sigma_min, tau / 4);
+      else if (rho < 0.25) tau = fmax(2 * tau, 1e-6 * meandiag);
+    }
+    continue;
+
+  fire_fallback:
+    if (fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
+    fallbacks++;
+    st->fallbacks |= VX_FALLBACK_FIRE;
+    r = vx__relax_fire(s, net, st, 0, VX_NEWTON_FIRE_BURST, ftol);
+    if (r != VX_OK && r != VX_ERR_NOT_CONVERGED) return r;
+    /* FIRE leaves x at its own best state; track from there */
+    fbest = INFINITY;
+    tau = VX_NEWTON_SHIFT_RESTART * meandiag;
+    ls_fail = 0;
+  }
+  st->iterations += it;
+  if (fmx < ftol) return VX_OK;
+  if (fbest < fmx) memcpy(x, s->xbest, n * sizeof(double));
+  return vx__fail(VX_ERR_NOT_CONVERGED,
+                  "Newton: max force %.3g above tolerance %.3g after %d iterations (%s); "
+                  "best state kept",
+                  fmin(fbest, fmx), ftol, it, why);
+}

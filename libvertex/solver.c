@@ -1,0 +1,271 @@
+/* Solver objects: options, dispatch to the methods, shared helpers. */
+#include "solver_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define VX_DEFAULT_FORCE_TOL 1e-10 /* K A0^{3/2}, solver.md */
+#define VX_DEFAULT_NEWTON_ITER 200
+#define VX_DEFAULT_FIRE_DT 0.05
+
+void vx_solver_options_init(vx_solver_options *o)
+{
+  if (!o) return;
+  memset(o, 0, sizeof *o);
+  o->struct_size = sizeof *o;
+  o->method = VX_METHOD_NEWTON;
+  o->force_tolerance = VX_DEFAULT_FORCE_TOL;
+  o->max_iterations = 0;
+  o->ordering = VX_ORDERING_AMD;
+  o->reuse_ordering = 0;
+  o->saddle_check = 1;
+  o->fire_dt = VX_DEFAULT_FIRE_DT;
+  o->fire_dt_max = 10 * VX_DEFAULT_FIRE_DT;
+  o->lagged_factor = 1;
+  o->max_pcg_iterations = 12;
+}
+
+const char *vx_method_name(vx_method m)
+{
+  switch (m) {
+  case VX_METHOD_NEWTON: return "newton";
+  case VX_METHOD_FIRE: return "fire";
+  case VX_METHOD_FIRE2: return "fire2";
+  case VX_METHOD_BFGS: return "bfgs";
+  case VX_METHOD_CG: return "cg";
+  }
+  return "unknown";
+}
+
+static vx_status vx__validate_options(const vx_solver_options *o)
+{
+  if (o->struct_size < sizeof(vx_solver_options))
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "vx_solver_options.struct_size is %zu, expected %zu: call "
+                    "vx_solver_options_init()",
+                    o->struct_size, sizeof(vx_solver_options));
+  if (o->method != VX_METHOD_NEWTON && o->method != VX_METHOD_FIRE &&
+      o->method != VX_METHOD_FIRE2 && o->method != VX_METHOD_BFGS && o->method != VX_METHOD_CG)
+    return vx__fail(VX_ERR_INVALID_ARG, "unknown solver method %d", (int)o->method);
+  if (!(o->force_tolerance > 0) || !isfinite(o->force_tolerance))
+    return vx__fail(VX_ERR_INVALID_ARG, "force_tolerance = %g must be finite and > 0",
+                    o->force_tolerance);
+  if (o->max_iterations < 0)
+    return vx__fail(VX_ERR_INVALID_ARG, "max_iterations = %d must be >= 0 (0 = default)",
+                    o->max_iterations);
+  if (o->ordering < VX_ORDERING_AUTO || o->ordering > VX_ORDERING_NATURAL)
+    return vx__fail(VX_ERR_INVALID_ARG, "unknown ordering %d", (int)o->ordering);
+  if (!(o->fire_dt > 0) || !isfinite(o->fire_dt) || !(o->fire_dt_max >= o->fire_dt) ||
+      !isfinite(o->fire_dt_max))
+    return vx__fail(VX_ERR_INVALID_ARG, "need 0 < fire_dt = %g <= fire_dt_max = %g", o->fire_dt,
+                    o->fire_dt_max);
+  if (o->max_pcg_iterations < 0)
+    return vx__fail(VX_ERR_INVALID_ARG, "max_pcg_iterations = %d must be >= 0",
+                    o->max_pcg_iterations);
+  return VX_OK;
+}
+
+vx_status vx_solver_create(vx_solver **out, const vx_solver_options *opts)
+{
+  vx_solver *s;
+  vx_solver_options o;
+  vx_status st;
+  if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_solver_create: out is NULL");
+  *out = NULL;
+  if (opts) {
+    if (opts->struct_size < sizeof(vx_solver_options))
+      return vx__validate_options(opts);
+    o = *opts;
+  } else {
+    vx_solver_options_init(&o);
+  }
+  if ((st = vx__validate_options(&o)) != VX_OK) return st;
+  s = vx__calloc(1, sizeof *s);
+  if (!s) return vx__fail(VX_ERR_NOMEM, "out of memory allocating a solver");
+  s->opt = o;
+  *out = s;
+  return VX_OK;
+}
+
+void vx_solver_destroy(vx_solver *s)
+{
+  if (!s) return;
+  vx__newton_free(s);
+  vx__free(s->g);
+  vx__free(s->p);
+  vx__free(s->x0);
+  vx__free(s->xbest);
+  vx__free(s->gtmp);
+  vx__free(s->v);
+  vx__free(s->r);
+  vx__free(s->z);
+  vx__free(s->q);
+  vx__free(s);
+}
+
+void vx_solver_get_options(const vx_solver *s, vx_solver_options *o)
+{
+  if (s && o) *o = s->opt;
+}
+
+vx_status vx_solver_set_tolerance(vx_solver *s, double tol)
+{
+  if (!s) return vx__fail(VX_ERR_INVALID_ARG, "vx_solver_set_tolerance: solver is NULL");
+  if (!(tol > 0) || !isfinite(tol))
+    return vx__fail(VX_ERR_INVALID_ARG, "force tolerance %g must be finite and > 0", tol);
+  s->opt.force_tolerance = tol;
+  return VX_OK;
+}
+
+vx_status vx__solver_work(vx_solver *s, size_t nv)
+{
+  size_t n = 2 * nv;
+  double **arr[9];
+  int i;
+  if (n <= s->work_n) return VX_OK;
+  arr[0] = &s->g;
+  arr[1] = &s->p;
+  arr[2] = &s->x0;
+  arr[3] = &s->xbest;
+  arr[4] = &s->gtmp;
+  arr[5] = &s->v;
+  arr[6] = &s->r;
+  arr[7] = &s->z;
+  arr[8] = &s->q;
+  for (i = 0; i < 9; i++) {
+    double *q = vx__realloc_array(*arr[i], n, sizeof(double));
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory for solver work vectors (%zu)", n);
+    *arr[i] = q;
+  }
+  s->work_n = n;
+  return VX_OK;
+}
+
+unsigned long long vx__topology_hash(const vx_network *net)
+{
+  /* FNV-1a over counts, bond endpoints and cell edge lists */
+  unsigned long long h = 1469598103934665603ULL;
+  size_t i, ne = net->cell_start[net->nc];
+#define VX_MIX(x)                                   \
+  do {                                              \
+    h ^= (unsigned long long)(x);                   \
+    h *= 1099511628211ULL;                          \
+  } while (0)
+  VX_MIX(net->nv);
+  VX_MIX(net->nb);
+  VX_MIX(net->nc);
+  for (i = 0; i < 2 * net->nb; i++) VX_MIX((unsigned)net->bond_v[i]);
+  for (i = 0; i <= net->nc; i++) VX_MIX(net->cell_start[i]);
+  for (i = 0; i < ne; i++) VX_MIX((unsigned)net->cell_edge[i]);
+#undef VX_MIX
+  return h;
+}
+
+double vx__min_cell_area(const vx_network *net, size_t *which)
+{
+  double m = INFINITY;
+  size_t c;
+  for (c = 0; c < net->nc; c++) {
+    double a = vx_network_cell_area(net, c);
+    if (!(a >= m)) {
+      m = a;
+      if (which) *which = c;
+    }
+  }
+  return m;
+}
+
+void vx__remove_mean(size_t nv, double *x)
+{
+  double mx = 0, my = 0;
+  size_t v;
+  if (!nv) return;
+  for (v = 0; v < nv; v++) {
+    mx += x[2 * v];
+    my += x[2 * v + 1];
+  }
+  mx /= (double)nv;
+  my /= (double)nv;
+  for (v = 0; v < nv; v++) {
+    x[2 * v] -= mx;
+    x[2 * v + 1] -= my;
+  }
+}
+
+/* Bonds shorter than this fraction of the mean bond length are reported as
+ * collapsing when a relaxation fails. */
+#define VX_COLLAPSE_FRACTION 1e-3
+
+/* Append to the failure message the most likely reason a minimum does not
+ * exist: a bond shrinking to zero length, which only a T1 resolves. */
+static void vx__collapse_note(const vx_network *net)
+{
+  double mean = 0, lmin = INFINITY, l[2];
+  size_t b, bmin = 0;
+  for (b = 0; b < net->nb; b++) {
+    double d;
+    vx__bond_vector(net, (int)b, l);
+    d = hypot(l[0], l[1]);
+    mean += d;
+    if (d < lmin) {
+      lmin = d;
+      bmin = b;
+    }
+  }
+  if (!net->nb) return;
+  mean /= (double)net->nb;
+  if (!(lmin < VX_COLLAPSE_FRACTION * mean)) return;
+  vx__fail(VX_ERR_NOT_CONVERGED,
+           "%s; bond %zu (tension %.4g) is collapsing to length %.3g (mean bond %.3g): no "
+           "minimum exists at finite bond length, a T1 transition is needed",
+           vx_last_error(), bmin, net->tension[bmin], lmin, mean);
+}
+
+vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
+{
+  vx_relax_stats st;
+  vx_status r;
+  double t0 = vx__now();
+  size_t c = 0, v;
+  if (!s || !net) return vx__fail(VX_ERR_INVALID_ARG, "vx_solver_relax: NULL argument");
+  memset(&st, 0, sizeof st);
+  st.struct_size = sizeof st;
+  for (v = 0; v < net->nv; v++)
+    if (!isfinite(net->pos[2 * v]) || !isfinite(net->pos[2 * v + 1]))
+      return vx__fail(VX_ERR_NUMERIC, "vertex %zu (id %ld) has a non-finite position", v,
+                      net->vid[v]);
+  for (v = 0; v < net->nb; v++)
+    if (!isfinite(net->tension[v]))
+      return vx__fail(VX_ERR_NUMERIC, "bond %zu has a non-finite tension", v);
+  {
+    double a = vx__min_cell_area(net, &c);
+    if (!(a > 0))
+      return vx__fail(a == a ? VX_ERR_TOPOLOGY : VX_ERR_NUMERIC,
+                      "cell %zu (id %ld) has non-positive area %g on entry to the solver", c,
+                      net->cid[c], a);
+  }
+  if ((r = vx__solver_work(s, net->nv)) != VX_OK) return r;
+  switch (s->opt.method) {
+  case VX_METHOD_NEWTON: r = vx__relax_newton(s, net, &st); break;
+  case VX_METHOD_FIRE:
+  case VX_METHOD_FIRE2:
+    r = vx__relax_fire(s, net, &st, s->opt.method == VX_METHOD_FIRE2, s->opt.max_iterations,
+                       s->opt.force_tolerance);
+    break;
+  case VX_METHOD_BFGS:
+  case VX_METHOD_CG: r = vx__relax_gsl(s, net, &st, s->opt.method == VX_METHOD_CG); break;
+  default: r = vx__fail(VX_ERR_INVALID_ARG, "unknown method"); break;
+  }
+  if (r == VX_ERR_NOT_CONVERGED) vx__collapse_note(net);
+  /* keep vertices wrapped (bond vectors unchanged) */
+  if (r == VX_OK || r == VX_ERR_NOT_CONVERGED) {
+    vx_status w = vx__wrap_all(net);
+    if (w != VX_OK) r = w;
+  }
+  st.energy = vx__energy_gradient(net, s->g);
+  st.max_force = vx__max_force(net->nv, s->g);
+  st.seconds = vx__now() - t0;
+  if (stats) *stats = st;
+  return r;
+}

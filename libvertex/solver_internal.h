@@ -1,0 +1,54 @@
+/* Private state of vx_solver, shared by solver.c (dispatch), newton.c,
+ * fire.c and gslmin.c. */
+#ifndef VX_SOLVER_INTERNAL_H
+#define VX_SOLVER_INTERNAL_H
+
+#include <suitesparse/cholmod.h>
+
+#include "energy.h"
+
+struct vx_solver {
+  vx_solver_options opt;
+
+  /* Newton / CHOLMOD state: one common per solver (not shareable across
+   * threads), the pattern of the last topology and its analysis. */
+  cholmod_common cm;
+  int cm_started;
+  vx_hessian_pattern pat;
+  unsigned long long pat_hash; /* fingerprint of the topology the pattern is for */
+  cholmod_sparse *A;
+  cholmod_factor *L;
+  cholmod_dense *B, *X, *Y, *E; /* cholmod_solve2 workspaces */
+  int *perm;                    /* last fill-reducing permutation (reuse_ordering) */
+  int factor_ok;                /* L holds a valid positive definite factor of this pattern */
+  size_t perm_n;
+
+  /* work vectors, 2 nv each, grown on demand */
+  size_t work_n;
+  double *g, *p, *x0, *xbest, *gtmp, *v, *r, *z, *q;
+};
+
+/* Grow the work vectors to 2 nv doubles. */
+vx_status vx__solver_work(vx_solver *s, size_t nv);
+
+/* Topology fingerprint: endpoints of bonds and the cell edge lists (not
+ * the image shifts, which change when vertices are wrapped). */
+unsigned long long vx__topology_hash(const vx_network *net);
+
+/* Minimum cell area, to reject steps that invert a cell. */
+double vx__min_cell_area(const vx_network *net, size_t *which);
+
+/* Remove the mean of a 2 nv vector (the two translation modes). */
+void vx__remove_mean(size_t nv, double *x);
+
+/* The methods. Each relaxes net in place and fills stats (iterations,
+ * factorizations, analyses, fallbacks, timing); the dispatcher fills the
+ * final max force, energy and wall time. max_iter <= 0 means the method's
+ * default. */
+vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st);
+vx_status vx__relax_fire(vx_solver *s, vx_network *net, vx_relax_stats *st, int fire2,
+                         int max_iter, double ftol);
+vx_status vx__relax_gsl(vx_solver *s, vx_network *net, vx_relax_stats *st, int cg);
+void vx__newton_free(vx_solver *s);
+
+#endif

@@ -1,0 +1,36 @@
+/* Minimal assertion helpers for the libvertex tests. Every check prints
+ * what it compared; a failed check makes the test exit 1. */
+#ifndef VX_TESTUTIL_H
+#define VX_TESTUTIL_H
+
+#include <math.h>
+#include <stdio.h>
+#include "vertex/common.h"
+#include "vertex/network.h"
+#include "vertex/solver.h"
+
+extern int vxt_failures;
+extern int vxt_checks;
+
+#define VXT_CHECK(cond, ...) vxt_check((cond) ? 1 : 0, __FILE__, __LINE__, __VA_ARGS__)
+/* |a - b| <= tol */
+#define VXT_NEAR(a, b, tol, what) vxt_near((a), (b), (tol), __FILE__, __LINE__, (what))
+/* status == expected */
+#define VXT_STATUS(st, expected, what) vxt_status((st), (expected), __FILE__, __LINE__, (what))
+
+void vxt_check(int ok, const char *file, int line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+void vxt_near(double a, double b, double tol, const char *file, int line, const char *what);
+void vxt_status(vx_status st, vx_status expected, const char *file, int line, const char *what);
+/* Prints "N passed, M failed" and returns the exit code. */
+int vxt_finish(const char *suite);
+
+/* Deterministic uniform [0,1) and normal random numbers for tests. */
+typedef struct { unsigned long long s; } vxt_rng;
+double vxt_uniform(vxt_rng *r);
+double vxt_normal(vxt_rng *r);
+
+#endif
