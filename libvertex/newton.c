@@ -115,9 +115,10 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
   if (s->A) cholmod_free_sparse(&s->A, &s->cm);
   s->pat_hash = 0;
   {
+    /* the pattern is part of the symbolic work done once per topology */
     double t0 = vx__now();
     r = vx__hessian_pattern_build(net, &s->pat);
-    st->seconds_assembly += vx__now() - t0;
+    st->seconds_analysis += vx__now() - t0;
   }
   if (r != VX_OK) return r;
   s->A = cholmod_allocate_sparse(n, n, s->pat.nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);

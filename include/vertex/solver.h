@@ -84,9 +84,9 @@ typedef struct vx_relax_stats {
   double energy;         /**< Final W. */
   double seconds;        /**< Wall time of the call. */
   double seconds_assembly; /**< Newton: time assembling gradient and Hessian. */
-  double seconds_analysis; /**< Newton: time in cholmod_analyze. */
+  double seconds_analysis; /**< Newton: time building the sparsity pattern and in cholmod_analyze (once per topology). */
   double seconds_factorize;/**< Newton: time in numeric factorization. */
-  double seconds_solve;    /**< Newton: time in triangular solves. */
+  double seconds_solve;    /**< Newton: time in triangular solves and the conjugate-gradient iterations of lagged-factor steps. */
 } vx_relax_stats;
 
 /** @brief Opaque solver handle. @since 0.1 */
