@@ -9,6 +9,7 @@ vx_sources = files(
   'fire.c',
   'gslmin.c',
   'continuum.c',
+  'continuum_fit.c',
 )
 
 vx_c_args = ['-DVX_BUILDING_LIBRARY']

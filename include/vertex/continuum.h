@@ -1,0 +1,809 @@
+/**
+ * @file vertex/continuum.h
+ * @brief Continuum models of tissue shear flow (paper Sec. III C, IV and
+ *        App. D): linear and nonlinear, isotropic and anisotropic;
+ *        time integration, steady states with linear stability, yield
+ *        stress, and least-squares fits with standard errors.
+ *
+ * Conventions (docs/continuum.md has the derivations and the equation
+ * numbers; "Eq. D10a" means the paper's App. D, counted in its LaTeX
+ * source):
+ * - Units: time in tau_Lambda, rates in 1/tau_Lambda, stresses and the
+ *   shear modulus in K A0. Elongation q is dimensionless.
+ * - A nematic (symmetric traceless) tensor is a ::vx_nematic (xx, xy):
+ *   [[xx, xy], [xy, -xx]]; its norm is |q| = sqrt(xx^2 + xy^2) and its
+ *   angle phi = atan2(xy, xx) / 2.
+ * - Shear decomposition v~ = Dq/Dt + r (paper Eq. D1) with the
+ *   corotational derivative Dq/Dt = dq/dt + omega_ik q_kj + omega_jl q_il,
+ *   omega_ij = -omega eps_ij, eps_xy = -1, eps_yx = 1 (Eqs. C1, C3).
+ * - Pure shear at rate v0: v~ = diag(v0, -v0), omega = 0 (Eq. D2).
+ *   Simple shear at rate v0: dv_x/dy = 2 v0, so v~_xy = v0 and
+ *   omega = -v0 (Eq. D3). These are the box modes of the vertex model
+ *   protocol (::vx_box_mode).
+ * - Nonlinear isotropic rearrangements use the App. D form
+ *   r = k1 q + k3 Tr[q.q] q = (k1 + 2 k3 |q|^2) q (Eq. D10a), not the
+ *   main text's k3/2 (Eq. 8): the paper's steady states, stability
+ *   conditions and Table II are in the App. D form.
+ * - The polarity nematic is p = [[cos 2 psi, sin 2 psi], [sin 2 psi,
+ *   -cos 2 psi]].
+ *
+ * Everything here is pure computation on plain values: no handles, no
+ * global state; every function is safe to call from several threads at
+ * once. The library never aborts or prints; GSL is used internally with
+ * its default error handler left untouched and is never called with
+ * arguments that would invoke it (see docs/continuum.md for the one
+ * exception: allocation failure inside GSL itself).
+ */
+#ifndef VERTEX_CONTINUUM_H
+#define VERTEX_CONTINUUM_H
+
+#include <stddef.h>
+#include "vertex/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ */
+/* Models                                                              */
+/* ------------------------------------------------------------------ */
+
+/**
+ * @brief Constitutive law of a continuum model.
+ * @since 0.1
+ */
+typedef enum vx_continuum_kind {
+  /** r = k1 q, sigma~ = mu_s q (paper Eqs. 6-7, D5). Uses mu_s, k1. */
+  VX_MODEL_LINEAR = 0,
+  /** r = (k1 + 2 k3 |q|^2) q, sigma~ = mu_s q (Eq. D10). Uses mu_s, k1, k3. */
+  VX_MODEL_NONLINEAR = 1,
+  /** r = k1 q + lambda0 p, sigma~ = mu_s q + zeta p (Eq. D23).
+   *  Uses mu_s, k1, psi, lambda0, zeta. */
+  VX_MODEL_ANISOTROPIC_LINEAR = 2,
+  /** r of Eq. 13 (= Eq. D27, ten rate parameters k1, k2, gamma0, gamma1,
+   *  delta0, lambda0, lambda1, lambda2, lambda3, lambda5) and
+   *  sigma~ = mu_s q + (xi0 + (xi1/2) Tr[p.q]) p + chi0 p.q.p (Eq. D34,
+   *  with the xi1/2 of Eq. D35; see docs/continuum.md). */
+  VX_MODEL_ANISOTROPIC_NONLINEAR = 3
+} vx_continuum_kind;
+
+/**
+ * @brief Parameters of a continuum model.
+ *
+ * Fill with vx_continuum_model_init(), then change fields. Every field
+ * must be finite; a kind ignores the fields it does not use (listed at
+ * ::vx_continuum_kind). Defaults are the paper's values where it gives
+ * them (listed per field); fields a kind does not use are 0.
+ * @since 0.1
+ */
+typedef struct vx_continuum_model {
+  size_t struct_size;     /**< sizeof(vx_continuum_model); set by vx_continuum_model_init(). */
+  vx_continuum_kind kind; /**< Constitutive law. */
+  double mu_s;    /**< Shear modulus mu_s [K A0]. Default 0.47 (isotropic, paper Figs. 4, 6), 0.44 (anisotropic, Table III). */
+  double k1;      /**< Linear rearrangement rate k1 [1/tau]. Default 0.40 (LINEAR, Fig. 4), 0.32 (NONLINEAR, Fig. 6), 0.40 (ANISOTROPIC_LINEAR, illustrative), 0.03 (ANISOTROPIC_NONLINEAR, see docs). */
+  double k3;      /**< Cubic rearrangement rate k3 [1/tau], App. D convention. NONLINEAR only. Default 4.72 (Fig. 6). */
+  double psi;     /**< Polarity angle psi [rad] from +x. Anisotropic kinds. Default 0. */
+  double lambda0; /**< Active rearrangement rate [1/tau]: lambda of Eq. D23, lambda0 of Eq. 13. Default -0.08 (Table III). */
+  double zeta;    /**< Active shear stress zeta [K A0] (Eq. D23b). ANISOTROPIC_LINEAR only. Default -0.07 (Table III xi0). */
+  double k2;      /**< Eq. 13 coefficient k2 [1/tau]. ANISOTROPIC_NONLINEAR. Default 1.505. */
+  double gamma0;  /**< Eq. 13 coefficient gamma0 [1/tau]. Default -0.23. */
+  double gamma1;  /**< Eq. 13 coefficient gamma1 [1/tau]. Default -0.095. */
+  double delta0;  /**< Eq. 13 coefficient delta0 [1/tau]. Default 0. */
+  double lambda1; /**< Eq. 13 coefficient lambda1 [1/tau]. Default 0. */
+  double lambda2; /**< Eq. 13 coefficient lambda2 [1/tau]. Default 0. */
+  double lambda3; /**< Eq. 13 coefficient lambda3 [1/tau]. Default 0. */
+  double lambda5; /**< Eq. 13 coefficient lambda5 [1/tau]. Default 0. */
+  double xi0;     /**< Stress law Eq. D34: xi0 [K A0]. ANISOTROPIC_NONLINEAR. Default -0.07 (Table III). */
+  double xi1;     /**< Stress law Eq. D34: xi1 [K A0], multiplying (1/2) Tr[p.q]. Default -1.19 (Table III). */
+  double chi0;    /**< Stress law Eq. D34: chi0 [K A0]. Default 1.17 (Table III). */
+} vx_continuum_model;
+
+/**
+ * @brief Fill @p model with the defaults of @p kind (field documentation).
+ *
+ * The ANISOTROPIC_NONLINEAR defaults are one set of the ten Eq. 13
+ * coefficients whose reduced combinations (Eq. D29) are exactly the
+ * paper's Table III (beta1 = -0.20, beta2 = 2.82, beta3 = 0.26,
+ * beta4 = 1.60, lambda0 = -0.08), with lambda1 = delta0 = lambda2 =
+ * lambda3 = lambda5 = 0.
+ *
+ * @param[out] model Model to fill.
+ * @param[in]  kind  Constitutive law.
+ * @return VX_OK; VX_ERR_INVALID_ARG if @p model is NULL or @p kind is not a
+ *         ::vx_continuum_kind (then @p model is unchanged).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_model_init(vx_continuum_model *model, vx_continuum_kind kind);
+
+/**
+ * @brief Rate of rearrangements r_ij(q) of the model's constitutive law
+ *        (Eq. 7 / D5, D10a, D23a or Eq. 13).
+ * @param[out] r     r [1/tau].
+ * @param[in]  model Model (borrowed).
+ * @param[in]  q     Elongation.
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, a model not filled
+ *         by vx_continuum_model_init() (struct_size), an unknown kind or a
+ *         non-finite field or @p q (then @p r is unchanged).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_rearrangement(vx_nematic *r, const vx_continuum_model *model,
+                                            vx_nematic q);
+
+/**
+ * @brief Shear stress sigma~_ij(q) of the model (Eq. 6, D23b or D34).
+ * @param[out] sigma sigma~ [K A0].
+ * @param[in]  model Model (borrowed).
+ * @param[in]  q     Elongation.
+ * @return VX_OK; VX_ERR_INVALID_ARG as for vx_continuum_rearrangement().
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_stress(vx_nematic *sigma, const vx_continuum_model *model,
+                                     vx_nematic q);
+
+/**
+ * @brief Magnitude |sigma~| of the stress of an elongation of norm @p q at
+ *        angle psi + @p dphi (Eq. D35; Eq. D33 for ANISOTROPIC_LINEAR with
+ *        xi0 = zeta; mu_s q for the isotropic kinds, which ignore @p dphi).
+ *
+ * Equals the norm of vx_continuum_stress() of that elongation exactly.
+ *
+ * @param[out] magnitude |sigma~| [K A0].
+ * @param[in]  model     Model (borrowed).
+ * @param[in]  q         Norm of the elongation, >= 0.
+ * @param[in]  dphi      Angle of the elongation relative to psi [rad].
+ * @return VX_OK; VX_ERR_INVALID_ARG as for vx_continuum_rearrangement(),
+ *         or for a negative or non-finite @p q or a non-finite @p dphi.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_stress_magnitude(double *magnitude, const vx_continuum_model *model,
+                                               double q, double dphi);
+
+/**
+ * @brief Right-hand side of the shear decomposition: dq/dt = v~ - r(q)
+ *        - (omega_ik q_kj + omega_jl q_il) (Eqs. D1-D4) at rate @p v0.
+ * @param[out] dqdt  dq/dt [1/tau].
+ * @param[in]  model Model (borrowed).
+ * @param[in]  mode  VX_BOX_PURE_SHEAR, VX_BOX_SIMPLE_SHEAR, or
+ *                   VX_BOX_FIXED (then @p v0 must be 0).
+ * @param[in]  v0    Imposed shear rate [1/tau].
+ * @param[in]  q     Elongation.
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, a bad model, an
+ *         unknown mode, a non-finite @p v0 or @p q, or v0 != 0 with
+ *         VX_BOX_FIXED (then @p dqdt is unchanged).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_rate(vx_nematic *dqdt, const vx_continuum_model *model,
+                                   vx_box_mode mode, double v0, vx_nematic q);
+
+/**
+ * @brief Stability matrix S = d(dq/dt)/dq at @p q, acting on
+ *        (delta q_xx, delta q_xy), and its eigenvalues (Eq. D15 for the
+ *        nonlinear model under pure shear; the same linearisation for
+ *        every kind and mode).
+ * @param[out] S       Row-major 2x2 matrix [1/tau]: S.xx = d(dq_xx/dt)/dq_xx,
+ *                     S.xy = d(dq_xx/dt)/dq_xy, S.yx = d(dq_xy/dt)/dq_xx,
+ *                     S.yy = d(dq_xy/dt)/dq_xy.
+ * @param[out] eig_re  Real parts of the two eigenvalues [1/tau], largest first.
+ * @param[out] eig_im  Imaginary parts (a complex pair has eig_im[0] >= 0).
+ * @param[in]  model   Model (borrowed).
+ * @param[in]  mode    As for vx_continuum_rate().
+ * @param[in]  v0      Imposed shear rate [1/tau].
+ * @param[in]  q       Elongation at which S is evaluated.
+ * @return VX_OK; VX_ERR_INVALID_ARG as for vx_continuum_rate() (outputs
+ *         unchanged).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_stability(vx_tensor *S, double eig_re[2], double eig_im[2],
+                                        const vx_continuum_model *model, vx_box_mode mode,
+                                        double v0, vx_nematic q);
+
+/* ------------------------------------------------------------------ */
+/* Steady states                                                       */
+/* ------------------------------------------------------------------ */
+
+/** @brief Capacity of ::vx_steady_states: dq/dt = 0 is a pair of
+ *         polynomial equations of degree <= 3 in one unknown (isotropic) or
+ *         two conics (Eq. 13), so there are at most 4 isolated real roots
+ *         (Bezout). @since 0.1 */
+#define VX_CONTINUUM_MAX_ROOTS 4
+
+/**
+ * @brief One real steady state and its linear stability.
+ * @since 0.1
+ */
+typedef struct vx_steady_root {
+  vx_nematic q;     /**< Steady elongation q^ss. */
+  double eig_re[2]; /**< Real parts of the stability-matrix eigenvalues [1/tau], largest first. */
+  double eig_im[2]; /**< Imaginary parts. */
+  int stable;       /**< 1 if linearly stable: both real parts < 0 (beyond round-off); at v0 = 0 the
+                         zero eigenvalue of the rotation mode of the isotropic nonlinear model is
+                         neutral and not counted. 0 otherwise. */
+} vx_steady_root;
+
+/**
+ * @brief Every isolated real steady state of a model at one rate.
+ * @since 0.1
+ */
+typedef struct vx_steady_states {
+  size_t struct_size; /**< sizeof(vx_steady_states); set by vx_continuum_steady_states(). */
+  size_t count;       /**< Number of roots found (0 .. VX_CONTINUUM_MAX_ROOTS). */
+  vx_steady_root root[VX_CONTINUUM_MAX_ROOTS]; /**< The roots, in no particular order. */
+  size_t n_stable;    /**< How many of them are stable. */
+  size_t selected;    /**< Index of the stable root vx_continuum_steady_state() returns: the stable
+                           root of smallest |q| (ties: larger q_xx, then larger q_xy); == count when
+                           none is stable. */
+} vx_steady_states;
+
+/**
+ * @brief All real steady states of @p model at constant rate @p v0, each
+ *        with the eigenvalues of its stability matrix.
+ *
+ * Closed forms where the paper has them: the linear kinds (Eqs. D7, D9,
+ * D25, D26; D9 and D26 as re-derived, see docs), the nonlinear model under
+ * pure shear (the cubic Eq. D11) and simple shear (a cubic in |q|^2,
+ * equivalent to Eq. D19 but valid on every branch); Eq. 13 reduces to a
+ * quartic. Roots are refined by Newton's method on dq/dt = 0.
+ *
+ * v0 = 0 is the fixed box in both modes. There the nonlinear model with
+ * k1 < 0 < k3 has a circle |q| = sqrt(-k1 / 2 k3) of steady states (the
+ * spontaneous elongation); the roots reported are its two points on the
+ * q_xy = 0 axis and q = 0.
+ *
+ * @param[out] states Roots; on error unchanged.
+ * @param[in]  model  Model (borrowed).
+ * @param[in]  mode   VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR.
+ * @param[in]  v0     Imposed shear rate [1/tau], finite.
+ * @return VX_OK (also when no root is stable: check n_stable);
+ *         VX_ERR_INVALID_ARG for NULL pointers, a bad model, mode or v0;
+ *         VX_ERR_NO_STABLE_STATE when the steady states are not isolated
+ *         (a continuum, e.g. k1 = k3 = 0 at v0 = 0); VX_ERR_NUMERIC on
+ *         overflow.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_steady_states(vx_steady_states *states,
+                                            const vx_continuum_model *model, vx_box_mode mode,
+                                            double v0);
+
+/**
+ * @brief The stable steady state of @p model at rate @p v0 (the root
+ *        vx_steady_states.selected of vx_continuum_steady_states()).
+ * @param[out] q     Stable q^ss; unchanged on error.
+ * @param[in]  model Model (borrowed).
+ * @param[in]  mode  VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR.
+ * @param[in]  v0    Imposed shear rate [1/tau].
+ * @return VX_OK; VX_ERR_NO_STABLE_STATE when no steady state is linearly
+ *         stable (e.g. nonlinear simple shear with k1 < 0, k3 < -2 k1 at
+ *         small v0; any linear model with k1 <= 0) — never a made-up
+ *         number; VX_ERR_INVALID_ARG, VX_ERR_NUMERIC as for
+ *         vx_continuum_steady_states().
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_steady_state(vx_nematic *q, const vx_continuum_model *model,
+                                           vx_box_mode mode, double v0);
+
+/**
+ * @brief Yield stress of the nonlinear isotropic model: the shear stress of
+ *        the stable steady state in the limit v0 -> 0+.
+ *
+ * Pure shear: (mu_s sqrt(-k1 / 2 k3), 0) (Eq. D17). Simple shear:
+ * mu_s (-k1 / k3, sqrt(-k1 (2 k1 + k3)) / (sqrt(2) k3)) (Eq. D21 at
+ * v0 = 0; its xy part is the main text's sigma^y_xy after Eq. 9). Zero
+ * for k1 >= 0 (no yield stress).
+ *
+ * @param[out] sigma_y Yield stress tensor [K A0]; unchanged on error.
+ * @param[in]  model   VX_MODEL_NONLINEAR or VX_MODEL_LINEAR (borrowed).
+ * @param[in]  mode    VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR.
+ * @return VX_OK; VX_ERR_NO_STABLE_STATE when the branch is unstable
+ *         (k1 < 0 with k3 <= 0; simple shear with k1 < 0 and k3 < -2 k1;
+ *         LINEAR with k1 <= 0); VX_ERR_INVALID_ARG for NULL pointers, a
+ *         bad model, an anisotropic kind or a bad mode.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_yield_stress(vx_nematic *sigma_y, const vx_continuum_model *model,
+                                           vx_box_mode mode);
+
+/**
+ * @brief Closed-form solution q(t) of a linear model (LINEAR or
+ *        ANISOTROPIC_LINEAR) at constant rate from q(0) = @p q0
+ *        (Eqs. D6, D8, D24 for q0 = 0; D8a as re-derived, see docs).
+ * @param[out] q     q(t); unchanged on error.
+ * @param[in]  model Linear model (borrowed).
+ * @param[in]  mode  VX_BOX_PURE_SHEAR, VX_BOX_SIMPLE_SHEAR or VX_BOX_FIXED (v0 = 0).
+ * @param[in]  v0    Constant rate [1/tau].
+ * @param[in]  q0    Elongation at t = 0.
+ * @param[in]  t     Time [tau], >= 0 and finite.
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, a bad or nonlinear
+ *         model, a bad mode, non-finite inputs or t < 0; VX_ERR_NUMERIC on
+ *         overflow (k1 < 0 and large t).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_linear_solution(vx_nematic *q, const vx_continuum_model *model,
+                                              vx_box_mode mode, double v0, vx_nematic q0,
+                                              double t);
+
+/* ------------------------------------------------------------------ */
+/* Reduced anisotropic model (delta-phi expansion, Eqs. D28-D31)        */
+/* ------------------------------------------------------------------ */
+
+/**
+ * @brief The five effective parameters of the nonlinear anisotropic model
+ *        to first order in delta phi = phi - psi (Eqs. D28, D29):
+ *        g(q) = beta2 q^2 / 2 + beta1 q + lambda0, h(q) = beta4 q^2 + beta3 q.
+ *
+ * (The paper also writes "+ lambda0" in h; that term is not in the
+ * expansion and not in its steady state Eq. D30b, see docs.) Defaults:
+ * the paper's Table III.
+ * @since 0.1
+ */
+typedef struct vx_continuum_reduced {
+  size_t struct_size; /**< sizeof(vx_continuum_reduced); set by vx_continuum_reduced_init(). */
+  double beta1;   /**< beta1 = k1 + gamma0 + lambda1 [1/tau]. Default -0.20. */
+  double beta2;   /**< beta2 = 2 (k2 + gamma1 + delta0 + lambda2 + lambda3 + lambda5) [1/tau]. Default 2.82. */
+  double beta3;   /**< beta3 = k1 - gamma0 [1/tau]. Default 0.26. */
+  double beta4;   /**< beta4 = k2 - gamma1 - 2 delta0 [1/tau]. Default 1.60. */
+  double lambda0; /**< lambda0 [1/tau]. Default -0.08. */
+} vx_continuum_reduced;
+
+/**
+ * @brief Fill @p reduced with the paper's Table III values.
+ * @param[out] reduced Struct to fill; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_continuum_reduced_init(vx_continuum_reduced *reduced);
+
+/**
+ * @brief Reduced parameters (Eq. D29) of an anisotropic model
+ *        (ANISOTROPIC_LINEAR gives beta1 = beta3 = k1, beta2 = beta4 = 0).
+ * @param[out] reduced Result; unchanged on error.
+ * @param[in]  model   Anisotropic model (borrowed).
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, a bad model or an
+ *         isotropic kind.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_reduce(vx_continuum_reduced *reduced,
+                                     const vx_continuum_model *model);
+
+/**
+ * @brief Steady state of the reduced model under pure shear (Eq. D30):
+ *        q^ss = (-beta1 + sqrt(beta1^2 + 2 beta2 (v0 cos 2psi - lambda0))) / beta2,
+ *        delta phi^ss = -v0 sin 2psi / (2 q^ss (beta3 + beta4 q^ss)).
+ *
+ * The sign of delta phi is the one that solves v~ = r^(1) (Eq. D28) with
+ * the paper's eps and p; the paper prints the opposite sign (docs).
+ * beta2 -> 0 is handled without cancellation.
+ *
+ * @param[out] q     |q^ss|; unchanged on error.
+ * @param[out] dphi  phi^ss - psi [rad]; unchanged on error.
+ * @param[in]  reduced Parameters (borrowed).
+ * @param[in]  psi   Polarity angle [rad].
+ * @param[in]  v0    Pure shear rate [1/tau].
+ * @return VX_OK; VX_ERR_NO_STABLE_STATE if the stable root q^ss > 0 of
+ *         g(q) = v0 cos 2psi does not exist (negative discriminant,
+ *         g'(q^ss) <= 0) or its angle mode is unstable
+ *         (beta3 + beta4 q^ss <= 0); VX_ERR_INVALID_ARG for NULL pointers,
+ *         a bad struct_size or non-finite inputs.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_reduced_steady_state(double *q, double *dphi,
+                                                   const vx_continuum_reduced *reduced,
+                                                   double psi, double v0);
+
+/**
+ * @brief Susceptibility d q^ss / d v0 of the reduced model (Eq. D31):
+ *        cos 2psi / sqrt(beta1^2 + 2 beta2 (v0 cos 2psi - lambda0)).
+ * @param[out] dq_dv  d|q^ss|/dv0 [tau]; unchanged on error.
+ * @param[in]  reduced Parameters (borrowed).
+ * @param[in]  psi    Polarity angle [rad].
+ * @param[in]  v0     Pure shear rate [1/tau].
+ * @return VX_OK; VX_ERR_NO_STABLE_STATE and VX_ERR_INVALID_ARG as for
+ *         vx_continuum_reduced_steady_state().
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_reduced_susceptibility(double *dq_dv,
+                                                     const vx_continuum_reduced *reduced,
+                                                     double psi, double v0);
+
+/* ------------------------------------------------------------------ */
+/* Time integration                                                    */
+/* ------------------------------------------------------------------ */
+
+/**
+ * @brief User rate function: the imposed shear rate v0(t) [1/tau].
+ *        Must return a finite value; it is called from the thread that
+ *        called the integrator, many times, at increasing and repeated t.
+ * @since 0.1
+ */
+typedef double (*vx_rate_fn)(double t, void *user);
+
+/**
+ * @brief Imposed rate protocol (a value type, fixed layout).
+ *
+ * Without @p rate_fn: v0(t) = rate for t_on <= t < t_off and 0 otherwise
+ * ("shear on, then off"); the integrator restarts exactly at t_on and
+ * t_off. With @p rate_fn: v0(t) = rate_fn(t, user) (rate, t_on, t_off
+ * ignored); it should be smooth, or the adaptive steps become small at its
+ * jumps.
+ * @since 0.1
+ */
+typedef struct vx_rate_schedule {
+  vx_box_mode mode; /**< VX_BOX_PURE_SHEAR, VX_BOX_SIMPLE_SHEAR, or VX_BOX_FIXED (rate 0, no rate_fn). */
+  double rate;      /**< Rate while on [1/tau]. */
+  double t_on;      /**< Switch-on time [tau]; may be -HUGE_VAL. */
+  double t_off;     /**< Switch-off time [tau], >= t_on; may be HUGE_VAL (never off). */
+  vx_rate_fn rate_fn; /**< Optional v0(t); NULL for the on/off protocol. */
+  void *user;       /**< Passed to rate_fn (borrowed). */
+} vx_rate_schedule;
+
+/**
+ * @brief Fill @p schedule with an on/off protocol (rate_fn = NULL).
+ * @param[out] schedule Schedule to fill.
+ * @param[in]  mode     Box mode.
+ * @param[in]  rate     Rate while on [1/tau] (0 for VX_BOX_FIXED).
+ * @param[in]  t_on     Switch-on time [tau].
+ * @param[in]  t_off    Switch-off time [tau].
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL, an unknown mode, NaN times,
+ *         t_off < t_on, a non-finite rate, or rate != 0 with VX_BOX_FIXED
+ *         (then @p schedule is unchanged).
+ * @since 0.1
+ */
+VX_API vx_status vx_rate_schedule_init(vx_rate_schedule *schedule, vx_box_mode mode, double rate,
+                                       double t_on, double t_off);
+
+/**
+ * @brief Options of vx_continuum_integrate() (GSL odeiv2, explicit
+ *        embedded Runge-Kutta Prince-Dormand 8(9), adaptive).
+ * @since 0.1
+ */
+typedef struct vx_integrate_options {
+  size_t struct_size;   /**< sizeof(vx_integrate_options); set by vx_integrate_options_init(). */
+  double abs_tolerance; /**< Absolute local error per step. Default 1e-12. >= 0. */
+  double rel_tolerance; /**< Relative local error per step. Default 1e-12. >= 0; abs + rel > 0. */
+  double initial_step;  /**< First trial step [tau]. Default 1e-3. > 0. */
+  size_t max_steps;     /**< Step budget for one call (accepted steps). Default 10000000. >= 1. */
+  double max_norm;      /**< |q| above this is reported as divergence. Default 1e6. > 0. */
+} vx_integrate_options;
+
+/**
+ * @brief Fill @p opts with the documented defaults.
+ * @param[out] opts Options to initialise; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_integrate_options_init(vx_integrate_options *opts);
+
+/**
+ * @brief Integrate the shear decomposition dq/dt = v~(t) - r(q) - corot.
+ *        from q(t0) = @p q0 and report q at the requested times.
+ *
+ * @param[out] q_out    @p count elongations, q_out[i] = q(times[i]) (caller's
+ *                      array). On error its contents are unspecified.
+ * @param[in]  model    Model (borrowed).
+ * @param[in]  schedule Rate protocol (borrowed).
+ * @param[in]  q0       Initial elongation.
+ * @param[in]  t0       Initial time [tau].
+ * @param[in]  times    @p count output times, non-decreasing, >= t0, finite.
+ * @param[in]  count    Number of output times, >= 1.
+ * @param[in]  opts     Options; NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, a bad model,
+ *         schedule, options (struct_size or out of range), non-finite q0
+ *         or t0, or bad times (nothing written); VX_ERR_NUMERIC if q
+ *         diverges (|q| > max_norm), rate_fn returns a non-finite value,
+ *         or GSL reports a failure; VX_ERR_NOT_CONVERGED when max_steps is
+ *         exhausted (the message gives the time reached).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_integrate(vx_nematic *q_out, const vx_continuum_model *model,
+                                        const vx_rate_schedule *schedule, vx_nematic q0, double t0,
+                                        const double *times, size_t count,
+                                        const vx_integrate_options *opts);
+
+/* ------------------------------------------------------------------ */
+/* Fits (GSL multifit_nlinear, trust region / Levenberg-Marquardt)     */
+/* ------------------------------------------------------------------ */
+
+/**
+ * @brief Parameters a fit can vary (fields of ::vx_continuum_model, and
+ *        the beta of ::vx_continuum_reduced).
+ * @since 0.1
+ */
+typedef enum vx_continuum_param {
+  VX_PARAM_MU_S = 0,    /**< vx_continuum_model.mu_s */
+  VX_PARAM_K1 = 1,      /**< vx_continuum_model.k1 */
+  VX_PARAM_K3 = 2,      /**< vx_continuum_model.k3 */
+  VX_PARAM_PSI = 3,     /**< vx_continuum_model.psi */
+  VX_PARAM_LAMBDA0 = 4, /**< vx_continuum_model.lambda0, or vx_continuum_reduced.lambda0 in vx_continuum_fit_reduced() */
+  VX_PARAM_ZETA = 5,    /**< vx_continuum_model.zeta */
+  VX_PARAM_K2 = 6,      /**< vx_continuum_model.k2 */
+  VX_PARAM_GAMMA0 = 7,  /**< vx_continuum_model.gamma0 */
+  VX_PARAM_GAMMA1 = 8,  /**< vx_continuum_model.gamma1 */
+  VX_PARAM_DELTA0 = 9,  /**< vx_continuum_model.delta0 */
+  VX_PARAM_LAMBDA1 = 10, /**< vx_continuum_model.lambda1 */
+  VX_PARAM_LAMBDA2 = 11, /**< vx_continuum_model.lambda2 */
+  VX_PARAM_LAMBDA3 = 12, /**< vx_continuum_model.lambda3 */
+  VX_PARAM_LAMBDA5 = 13, /**< vx_continuum_model.lambda5 */
+  VX_PARAM_XI0 = 14,    /**< vx_continuum_model.xi0 */
+  VX_PARAM_XI1 = 15,    /**< vx_continuum_model.xi1 */
+  VX_PARAM_CHI0 = 16,   /**< vx_continuum_model.chi0 */
+  VX_PARAM_BETA1 = 17,  /**< vx_continuum_reduced.beta1 */
+  VX_PARAM_BETA2 = 18,  /**< vx_continuum_reduced.beta2 */
+  VX_PARAM_BETA3 = 19,  /**< vx_continuum_reduced.beta3 */
+  VX_PARAM_BETA4 = 20   /**< vx_continuum_reduced.beta4 */
+} vx_continuum_param;
+
+/** @brief Number of ::vx_continuum_param values. @since 0.1 */
+#define VX_PARAM_COUNT 21
+
+/** @brief Bit of parameter @p p in vx_fit_options.free_params. @since 0.1 */
+#define VX_PARAM_BIT(p) (1UL << (unsigned)(p))
+
+/** @brief Most parameters one fit can vary. @since 0.1 */
+#define VX_FIT_MAX_PARAMS 8
+
+/**
+ * @brief Name of a parameter as in the paper ("mu_s", "k1", "beta2", ...).
+ * @param[in] param Any value.
+ * @return A static string, never NULL ("unknown" for other values).
+ * @since 0.1
+ */
+VX_API const char *vx_continuum_param_name(vx_continuum_param param);
+
+/**
+ * @brief Options of the fit entry points.
+ * @since 0.1
+ */
+typedef struct vx_fit_options {
+  size_t struct_size;        /**< sizeof(vx_fit_options); set by vx_fit_options_init(). */
+  unsigned long free_params; /**< OR of VX_PARAM_BIT(); 0 (default) means the entry point's default set
+                                  (documented per entry point). Other parameters stay at their input values. */
+  size_t max_iterations;     /**< Trust-region iterations. Default 200. >= 1. */
+  double xtol;               /**< Step test |dx_i| <= xtol (|x_i| + xtol). Default 1e-10. > 0. */
+  double gtol;               /**< Gradient test (GSL's scaled max |J^T f|). Default 1e-10. >= 0. */
+  double step_tol;           /**< Also converged when the remaining Gauss-Newton step is shorter than
+                                  step_tol standard errors (sqrt(g^T (J^T J)^-1 g), g = J^T f; scaled
+                                  like std_error); this also decides whether a stall of the trust
+                                  region (no cost decrease possible at round-off) is a minimum.
+                                  Default 1e-3. >= 0. */
+  const vx_integrate_options *integrate; /**< Integrator of vx_continuum_fit_series(); NULL = defaults with
+                                              abs/rel tolerance 1e-11. Borrowed. */
+} vx_fit_options;
+
+/**
+ * @brief Fill @p opts with the documented defaults.
+ * @param[out] opts Options to initialise; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_fit_options_init(vx_fit_options *opts);
+
+/**
+ * @brief Result of a fit.
+ *
+ * Residuals are (data - model) / uncertainty. When every residual has a
+ * caller-given uncertainty the standard errors are sqrt(C_ii) with
+ * C = (J^T J)^-1 (absolute uncertainties); otherwise (unit weights) they
+ * are scaled by sqrt(reduced_chi2).
+ * @since 0.1
+ */
+typedef struct vx_fit_result {
+  size_t struct_size; /**< sizeof(vx_fit_result); set by the fit. */
+  size_t n_params;    /**< Number of fitted parameters p. */
+  vx_continuum_param param[VX_FIT_MAX_PARAMS]; /**< Which parameter each entry is (ascending enum order). */
+  double value[VX_FIT_MAX_PARAMS];     /**< Fitted values. */
+  double std_error[VX_FIT_MAX_PARAMS]; /**< Standard errors. */
+  double covariance[VX_FIT_MAX_PARAMS][VX_FIT_MAX_PARAMS]; /**< Covariance of the values (same scaling as std_error). */
+  size_t n_residuals; /**< Number of residuals n. */
+  size_t dof;         /**< Degrees of freedom n - p. */
+  double chi2;        /**< Sum of squared residuals. */
+  double reduced_chi2; /**< chi2 / dof. */
+  int errors_scaled;  /**< 1 if std_error was scaled by sqrt(reduced_chi2) (unit weights). */
+  size_t iterations;  /**< Trust-region iterations taken. */
+  size_t evaluations; /**< Model evaluations (residual vectors), including finite differences. */
+} vx_fit_result;
+
+/**
+ * @brief One time series of a run (for vx_continuum_fit_series()).
+ *
+ * Any of the measured arrays may be NULL (that component is not fitted);
+ * at least one must be given overall. Uncertainty arrays may be NULL
+ * (unit weights). All arrays have @p count entries (borrowed).
+ * @since 0.1
+ */
+typedef struct vx_continuum_series {
+  size_t struct_size;          /**< sizeof(vx_continuum_series); set by vx_continuum_series_init(). */
+  vx_rate_schedule schedule;   /**< Rate protocol of the run. Default: pure shear, rate 0, always on. */
+  vx_nematic q0;               /**< Elongation at t0. Default 0. */
+  double t0;                   /**< Start time [tau]. Default 0. */
+  size_t count;                /**< Number of samples. */
+  const double *t;             /**< Sample times, non-decreasing, >= t0. */
+  const double *q_xx;          /**< Measured Q_xx, or NULL. */
+  const double *q_xy;          /**< Measured Q_xy, or NULL. */
+  const double *q_xx_sigma;    /**< Uncertainty of q_xx (> 0), or NULL. */
+  const double *q_xy_sigma;    /**< Uncertainty of q_xy (> 0), or NULL. */
+  const double *stress_xx;     /**< Measured Sigma~_xx [K A0], or NULL. */
+  const double *stress_xy;     /**< Measured Sigma~_xy [K A0], or NULL. */
+  const double *stress_xx_sigma; /**< Uncertainty of stress_xx (> 0), or NULL. */
+  const double *stress_xy_sigma; /**< Uncertainty of stress_xy (> 0), or NULL. */
+} vx_continuum_series;
+
+/**
+ * @brief Fill @p series with the defaults (no data).
+ * @param[out] series Struct to fill; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_continuum_series_init(vx_continuum_series *series);
+
+/**
+ * @brief Fit a model to time series of elongation (and stress) by
+ *        integrating it (vx_continuum_integrate()) for every series
+ *        (paper Figs. 4 and 6: pure-shear runs, shear on then off).
+ *
+ * Default free set (free_params = 0): LINEAR k1; NONLINEAR k1, k3;
+ * ANISOTROPIC_LINEAR k1, lambda0; plus mu_s when stress data are given
+ * (and zeta for ANISOTROPIC_LINEAR). ANISOTROPIC_NONLINEAR has no default
+ * set (its ten coefficients enter only through six combinations).
+ *
+ * @param[out]    result   Fit result; written on VX_OK and on
+ *                         VX_ERR_NOT_CONVERGED (then value holds the last
+ *                         iterate, with chi2 and counts; std_error and
+ *                         covariance are 0); unchanged on other errors.
+ * @param[in,out] model    Initial guess in; fitted values out on VX_OK only.
+ * @param[in]     series   @p n_series pointers to series (borrowed).
+ * @param[in]     n_series Number of series, >= 1.
+ * @param[in]     opts     Options; NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG for NULL pointers, bad model, series,
+ *         data (non-finite, sigma <= 0, times), options, a free parameter
+ *         the model kind does not have or the data cannot determine
+ *         (mu_s without stress data), too many free parameters, or no more
+ *         residuals than parameters (nothing changed); VX_ERR_NOT_CONVERGED
+ *         if the trust region does not meet xtol/gtol within
+ *         max_iterations, or stalls away from a minimum (the message says
+ *         which); VX_ERR_NUMERIC if the initial guess cannot be integrated,
+ *         a free parameter does not change the residuals at the initial
+ *         guess, or the Jacobian at the solution is rank deficient (the
+ *         message names the parameter the data do not determine);
+ *         VX_ERR_NOMEM.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_fit_series(vx_fit_result *result, vx_continuum_model *model,
+                                         const vx_continuum_series *const *series, size_t n_series,
+                                         const vx_fit_options *opts);
+
+/**
+ * @brief Steady-state data: elongation at several rates (for
+ *        vx_continuum_fit_steady()). Arrays have @p count entries
+ *        (borrowed); q_xx or q_xy may be NULL (not fitted), not both.
+ * @since 0.1
+ */
+typedef struct vx_continuum_steady_data {
+  size_t struct_size;       /**< sizeof(vx_continuum_steady_data); set by vx_continuum_steady_data_init(). */
+  vx_box_mode mode;         /**< VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR. Default VX_BOX_SIMPLE_SHEAR. */
+  size_t count;             /**< Number of points. */
+  const double *v0;         /**< Imposed rates [1/tau]. */
+  const double *psi;        /**< Polarity angle per point [rad], or NULL (the model's psi). */
+  const double *q_xx;       /**< Measured Q_xx^ss, or NULL. */
+  const double *q_xy;       /**< Measured Q_xy^ss, or NULL. */
+  const double *q_xx_sigma; /**< Uncertainties (> 0), or NULL. */
+  const double *q_xy_sigma; /**< Uncertainties (> 0), or NULL. */
+} vx_continuum_steady_data;
+
+/**
+ * @brief Fill @p data with the defaults (no data, simple shear).
+ * @param[out] data Struct to fill; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_continuum_steady_data_init(vx_continuum_steady_data *data);
+
+/**
+ * @brief Fit a model's stable steady state (vx_continuum_steady_state())
+ *        to steady-state elongations against rate (paper Fig. 5 / 8 and
+ *        Table II: Q_xy^ss, Q_xx^ss under simple shear).
+ *
+ * Default free set: LINEAR k1; NONLINEAR k1, k3; ANISOTROPIC_LINEAR k1,
+ * lambda0; ANISOTROPIC_NONLINEAR none (give free_params). Trial parameters
+ * without a stable state are rejected by the trust region.
+ *
+ * @param[out]    result Fit result (as for vx_continuum_fit_series()).
+ * @param[in,out] model  Initial guess in (must have a stable state at every
+ *                       rate); fitted values out on VX_OK only.
+ * @param[in]     data   Data (borrowed).
+ * @param[in]     opts   Options; NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG (as for vx_continuum_fit_series(); a
+ *         stress parameter is never determined here);
+ *         VX_ERR_NO_STABLE_STATE if the initial guess has no stable state
+ *         at some rate; VX_ERR_NOT_CONVERGED; VX_ERR_NUMERIC; VX_ERR_NOMEM.
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_fit_steady(vx_fit_result *result, vx_continuum_model *model,
+                                         const vx_continuum_steady_data *data,
+                                         const vx_fit_options *opts);
+
+/**
+ * @brief Anisotropic steady-state data (paper Fig. 7): norm and angle of
+ *        Q^ss at pure-shear rates v0 and polarity angles psi. Arrays have
+ *        @p count entries (borrowed); q or dphi may be NULL, not both.
+ * @since 0.1
+ */
+typedef struct vx_continuum_reduced_data {
+  size_t struct_size;       /**< sizeof(vx_continuum_reduced_data); set by vx_continuum_reduced_data_init(). */
+  size_t count;             /**< Number of points. */
+  const double *v0;         /**< Pure shear rates [1/tau]. */
+  const double *psi;        /**< Polarity angles [rad]. */
+  const double *q;          /**< Measured |Q^ss|, or NULL. */
+  const double *dphi;       /**< Measured Phi^ss - psi [rad], or NULL. */
+  const double *q_sigma;    /**< Uncertainties (> 0), or NULL. */
+  const double *dphi_sigma; /**< Uncertainties (> 0) [rad], or NULL. */
+} vx_continuum_reduced_data;
+
+/**
+ * @brief Fill @p data with the defaults (no data).
+ * @param[out] data Struct to fill; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_continuum_reduced_data_init(vx_continuum_reduced_data *data);
+
+/**
+ * @brief Fit the reduced anisotropic model (Eq. D30) to steady-state
+ *        norms and angles (paper Fig. 7, Table III).
+ *
+ * Default free set: beta1, beta2, beta3, beta4, lambda0 (VX_PARAM_BETA1..4,
+ * VX_PARAM_LAMBDA0); only these may be free.
+ *
+ * @param[out]    result  Fit result (as for vx_continuum_fit_series()).
+ * @param[in,out] reduced Initial guess in; fitted values out on VX_OK only.
+ * @param[in]     data    Data (borrowed).
+ * @param[in]     opts    Options (integrate is ignored); NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG; VX_ERR_NO_STABLE_STATE if the initial
+ *         guess has no stable state at some point; VX_ERR_NOT_CONVERGED;
+ *         VX_ERR_NUMERIC; VX_ERR_NOMEM (as for vx_continuum_fit_steady()).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_fit_reduced(vx_fit_result *result, vx_continuum_reduced *reduced,
+                                          const vx_continuum_reduced_data *data,
+                                          const vx_fit_options *opts);
+
+/**
+ * @brief Stress-magnitude data (paper Fig. 9, and Fig. 5B): |Sigma~^ss|
+ *        with the norm |Q^ss| and angle Phi^ss - psi of the elongation it
+ *        belongs to. Arrays have @p count entries (borrowed).
+ * @since 0.1
+ */
+typedef struct vx_continuum_stress_data {
+  size_t struct_size;         /**< sizeof(vx_continuum_stress_data); set by vx_continuum_stress_data_init(). */
+  size_t count;               /**< Number of points. */
+  const double *q;            /**< |Q^ss| (>= 0). */
+  const double *dphi;         /**< Phi^ss - psi [rad], or NULL (all 0). */
+  const double *stress;       /**< Measured |Sigma~^ss| [K A0]. */
+  const double *stress_sigma; /**< Uncertainties (> 0), or NULL. */
+} vx_continuum_stress_data;
+
+/**
+ * @brief Fill @p data with the defaults (no data).
+ * @param[out] data Struct to fill; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_continuum_stress_data_init(vx_continuum_stress_data *data);
+
+/**
+ * @brief Fit the stress-magnitude law vx_continuum_stress_magnitude()
+ *        (Eq. D35) to stress data (paper Fig. 9: xi0, xi1, chi0 at the
+ *        isotropic mu_s; with an isotropic model and dphi = NULL, the
+ *        slope mu_s of |Sigma~| against |Q| through the origin, Fig. 5B).
+ *
+ * Default free set: ANISOTROPIC_NONLINEAR xi0, xi1, chi0 (mu_s fixed, as in
+ * Table III); ANISOTROPIC_LINEAR mu_s, zeta; isotropic kinds mu_s. Only
+ * mu_s, zeta, xi0, xi1, chi0 may be free.
+ *
+ * @param[out]    result Fit result (as for vx_continuum_fit_series()).
+ * @param[in,out] model  Initial guess in; fitted values out on VX_OK only.
+ * @param[in]     data   Data (borrowed).
+ * @param[in]     opts   Options (integrate is ignored); NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG; VX_ERR_NOT_CONVERGED; VX_ERR_NUMERIC;
+ *         VX_ERR_NOMEM (as for vx_continuum_fit_series()).
+ * @since 0.1
+ */
+VX_API vx_status vx_continuum_fit_stress(vx_fit_result *result, vx_continuum_model *model,
+                                         const vx_continuum_stress_data *data,
+                                         const vx_fit_options *opts);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
