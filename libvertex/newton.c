@@ -44,6 +44,9 @@ void vx__newton_free(vx_solver *s)
     s->cm_started = 0;
   }
   vx__hessian_pattern_free(&s->pat);
+  vx__free(s->factor_values);
+  s->factor_values = NULL;
+  s->factor_ok = 0;
   vx__free(s->perm);
   s->perm = NULL;
   s->perm_n = 0;
@@ -125,6 +128,11 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
   if (!s->A) return vx__cholmod_status(s, "cholmod_allocate_sparse");
   memcpy(s->A->p, s->pat.colptr, (n + 1) * sizeof(int));
   memcpy(s->A->i, s->pat.rowind, s->pat.nnz * sizeof(int));
+  {
+    double *fv = vx__realloc_array(s->factor_values, s->pat.nnz, sizeof(double));
+    if (!fv) return vx__fail(VX_ERR_NOMEM, "out of memory for the factor copy");
+    s->factor_values = fv;
+  }
   if (!s->B || s->B->nrow != n) {
     if (s->B) cholmod_free_dense(&s->B, &s->cm);
     if (s->X) cholmod_free_dense(&s->X, &s->cm);
@@ -153,6 +161,8 @@ static int vx__newton_factor(vx_solver *s, double tau, vx_relax_stats *st, vx_st
     return -1;
   }
   s->factor_ok = 1;
+  s->factor_tau = tau;
+  memcpy(s->factor_values, s->A->x, s->pat.nnz * sizeof(double));
   return 1;
 }
 
@@ -293,6 +303,34 @@ static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, d
     for (i = 0; i < n; i++) p[i] = z[i] + beta * p[i];
   }
   return 0;
+}
+
+void vx__solver_factor_export(const vx_solver *s, size_t *nnz, const double **values,
+                              double *tau)
+{
+  *nnz = (s->factor_ok && s->opt.lagged_factor) ? s->pat.nnz : 0;
+  *values = s->factor_values;
+  *tau = s->factor_tau;
+}
+
+vx_status vx__solver_factor_import(vx_solver *s, const vx_network *net, size_t nnz,
+                                   const double *values, double tau)
+{
+  vx_relax_stats st;
+  vx_status r;
+  int pd;
+  memset(&st, 0, sizeof st);
+  if ((r = vx__solver_work(s, net->nv)) != VX_OK) return r;
+  if ((r = vx__newton_start(s)) != VX_OK) return r;
+  if ((r = vx__newton_prepare(s, net, &st)) != VX_OK) return r;
+  if (nnz != s->pat.nnz)
+    return vx__fail(VX_ERR_FORMAT, "stored factor has %zu entries, the network's Hessian %zu",
+                    nnz, s->pat.nnz);
+  memcpy(s->A->x, values, nnz * sizeof(double));
+  pd = vx__newton_factor(s, tau, &st, &r);
+  if (pd < 0) return r;
+  if (!pd) return vx__fail(VX_ERR_FORMAT, "stored factor matrix is not positive definite");
+  return VX_OK;
 }
 
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)

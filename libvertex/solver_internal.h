@@ -21,6 +21,8 @@ struct vx_solver {
   cholmod_dense *B, *X, *Y, *E; /* cholmod_solve2 workspaces */
   int *perm;                    /* last fill-reducing permutation (reuse_ordering) */
   int factor_ok;                /* L holds a valid positive definite factor of this pattern */
+  double *factor_values;        /* the matrix values L was computed from (nnz) ... */
+  double factor_tau;            /* ... and its shift: restores L bitwise after a checkpoint */
   size_t perm_n;
 
   /* work vectors, 2 nv each, grown on demand */
@@ -50,5 +52,14 @@ vx_status vx__relax_fire(vx_solver *s, vx_network *net, vx_relax_stats *st, int 
                          int max_iter, double ftol);
 vx_status vx__relax_gsl(vx_solver *s, vx_network *net, vx_relax_stats *st, int cg);
 void vx__newton_free(vx_solver *s);
+
+/* The lagged factor makes a relaxation depend on the solver's history. For
+ * bitwise restarts a checkpoint stores the matrix the current factor was
+ * computed from; importing it refactors exactly that matrix. export
+ * returns n = 0 when there is no valid factor. */
+void vx__solver_factor_export(const vx_solver *s, size_t *nnz, const double **values,
+                              double *tau);
+vx_status vx__solver_factor_import(vx_solver *s, const vx_network *net, size_t nnz,
+                                   const double *values, double tau);
 
 #endif
