@@ -827,10 +827,10 @@ static vx_status vx__aniso_steady(const vx__cmodel *c, vx_box_mode mode, double 
 }
 
 static vx_status vx__steady_states(const vx__cmodel *c, vx_box_mode mode, double v0,
-                                   vx_steady_states *out)
+                                   vx_continuum_roots *out)
 {
   vx__roots cand;
-  vx_steady_states s;
+  vx_continuum_roots s;
   vx_status st;
   size_t i, j;
   cand.n = 0;
@@ -845,7 +845,7 @@ static vx_status vx__steady_states(const vx__cmodel *c, vx_box_mode mode, double
   s.struct_size = sizeof s;
   for (i = 0; i < cand.n; i++) {
     double a = cand.a[i], b = cand.b[i], res, scale, S[4], snorm, tol;
-    vx_steady_root *root;
+    vx_continuum_root *root;
     int dup = 0;
     if (!isfinite(a) || !isfinite(b)) continue; /* a candidate from a vanishing divisor */
     res = vx__refine(c, mode, v0, &a, &b);
@@ -866,13 +866,13 @@ static vx_status vx__steady_states(const vx__cmodel *c, vx_box_mode mode, double
   }
   s.selected = s.count;
   for (i = 0; i < s.count; i++) {
-    const vx_steady_root *ri = &s.root[i];
+    const vx_continuum_root *ri = &s.root[i];
     if (!ri->stable) continue;
     s.n_stable++;
     if (s.selected == s.count) {
       s.selected = i;
     } else {
-      const vx_steady_root *rs = &s.root[s.selected];
+      const vx_continuum_root *rs = &s.root[s.selected];
       double ni = hypot(ri->q.xx, ri->q.xy), ns = hypot(rs->q.xx, rs->q.xy);
       double tie = VX__ROOT_DEDUP_TOL * (1.0 + ns);
       if (ni < ns - tie || (fabs(ni - ns) <= tie && (ri->q.xx > rs->q.xx ||
@@ -887,7 +887,7 @@ static vx_status vx__steady_states(const vx__cmodel *c, vx_box_mode mode, double
 vx_status vx__continuum_steady_state(const vx__cmodel *c, vx_box_mode mode, double v0, double *a,
                                      double *b)
 {
-  vx_steady_states s;
+  vx_continuum_roots s;
   vx_status st = vx__steady_states(c, mode, v0, &s);
   if (st != VX_OK) return st;
   if (s.n_stable == 0) {
@@ -908,7 +908,7 @@ vx_status vx__continuum_steady_state(const vx__cmodel *c, vx_box_mode mode, doub
   return VX_OK;
 }
 
-vx_status vx_continuum_steady_states(vx_steady_states *states, const vx_continuum_model *model,
+vx_status vx_continuum_steady_states(vx_continuum_roots *states, const vx_continuum_model *model,
                                      vx_box_mode mode, double v0)
 {
   static const char fn[] = "vx_continuum_steady_states";
@@ -1182,25 +1182,25 @@ vx_status vx_continuum_reduced_susceptibility(double *dq_dv, const vx_continuum_
 
 /* ---- time integration (GSL odeiv2) --------------------------------- */
 
-vx_status vx_rate_schedule_init(vx_rate_schedule *schedule, vx_box_mode mode, double rate,
+vx_status vx_continuum_schedule_init(vx_continuum_schedule *schedule, vx_box_mode mode, double rate,
                                 double t_on, double t_off)
 {
-  vx_rate_schedule s;
+  vx_continuum_schedule s;
   vx_status st;
-  if (!schedule) return vx__fail(VX_ERR_INVALID_ARG, "vx_rate_schedule_init: schedule is NULL");
+  if (!schedule) return vx__fail(VX_ERR_INVALID_ARG, "vx_continuum_schedule_init: schedule is NULL");
   s.mode = mode;
   s.rate = rate;
   s.t_on = t_on;
   s.t_off = t_off;
   s.rate_fn = NULL;
   s.user = NULL;
-  st = vx__continuum_check_schedule(&s, "vx_rate_schedule_init");
+  st = vx__continuum_check_schedule(&s, "vx_continuum_schedule_init");
   if (st != VX_OK) return st;
   *schedule = s;
   return VX_OK;
 }
 
-vx_status vx__continuum_check_schedule(const vx_rate_schedule *s, const char *fn)
+vx_status vx__continuum_check_schedule(const vx_continuum_schedule *s, const char *fn)
 {
   if (!s) return vx__fail(VX_ERR_INVALID_ARG, "%s: schedule is NULL", fn);
   if (s->mode != VX_BOX_FIXED && s->mode != VX_BOX_PURE_SHEAR && s->mode != VX_BOX_SIMPLE_SHEAR)
@@ -1220,7 +1220,7 @@ vx_status vx__continuum_check_schedule(const vx_rate_schedule *s, const char *fn
   return VX_OK;
 }
 
-void vx_integrate_options_init(vx_integrate_options *opts)
+void vx_continuum_integrate_options_init(vx_continuum_integrate_options *opts)
 {
   if (!opts) return;
   opts->struct_size = sizeof *opts;
@@ -1231,13 +1231,13 @@ void vx_integrate_options_init(vx_integrate_options *opts)
   opts->max_norm = 1e6;
 }
 
-vx_status vx__continuum_check_integrate_options(const vx_integrate_options *o, const char *fn)
+vx_status vx__continuum_check_integrate_options(const vx_continuum_integrate_options *o, const char *fn)
 {
-  if (o->struct_size < sizeof(vx_integrate_options))
+  if (o->struct_size < sizeof(vx_continuum_integrate_options))
     return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_integrate_options.struct_size is %zu, expected %zu: call "
-                    "vx_integrate_options_init()",
-                    fn, o->struct_size, sizeof(vx_integrate_options));
+                    "%s: vx_continuum_integrate_options.struct_size is %zu, expected %zu: call "
+                    "vx_continuum_integrate_options_init()",
+                    fn, o->struct_size, sizeof(vx_continuum_integrate_options));
   /* GSL's control and driver constructors call the error handler on
    * negative tolerances and a zero initial step: reject them here. */
   if (!isfinite(o->abs_tolerance) || !isfinite(o->rel_tolerance) || o->abs_tolerance < 0.0 ||
@@ -1258,7 +1258,7 @@ typedef struct vx__ode_ctx {
   const vx__cmodel *c;
   vx_box_mode mode;
   double rate; /* rate of the current segment of an on/off schedule */
-  vx_rate_fn fn;
+  vx_continuum_rate_fn fn;
   void *user;
   double max_norm;
   int failure; /* 1: rate_fn not finite, 2: q not finite or too large */
@@ -1299,13 +1299,13 @@ static int vx__ode_rhs(double t, const double y[], double dydt[], void *params)
 }
 
 /* Rate of the on/off schedule on the segment starting at t. */
-static double vx__segment_rate(const vx_rate_schedule *s, double t)
+static double vx__segment_rate(const vx_continuum_schedule *s, double t)
 {
   return (t >= s->t_on && t < s->t_off) ? s->rate : 0.0;
 }
 
 /* First breakpoint of the on/off schedule strictly after t (or HUGE_VAL). */
-static double vx__next_breakpoint(const vx_rate_schedule *s, double t)
+static double vx__next_breakpoint(const vx_continuum_schedule *s, double t)
 {
   if (s->rate_fn) return HUGE_VAL;
   if (isfinite(s->t_on) && s->t_on > t) return s->t_on;
@@ -1314,9 +1314,9 @@ static double vx__next_breakpoint(const vx_rate_schedule *s, double t)
 }
 
 vx_status vx__continuum_integrate(vx_nematic *q_out, const vx__cmodel *c,
-                                  const vx_rate_schedule *s, vx_nematic q0, double t0,
+                                  const vx_continuum_schedule *s, vx_nematic q0, double t0,
                                   const double *times, size_t count,
-                                  const vx_integrate_options *o)
+                                  const vx_continuum_integrate_options *o)
 {
   gsl_odeiv2_system sys;
   gsl_odeiv2_step *step = NULL;
@@ -1407,12 +1407,12 @@ done:
 }
 
 vx_status vx_continuum_integrate(vx_nematic *q_out, const vx_continuum_model *model,
-                                 const vx_rate_schedule *schedule, vx_nematic q0, double t0,
+                                 const vx_continuum_schedule *schedule, vx_nematic q0, double t0,
                                  const double *times, size_t count,
-                                 const vx_integrate_options *opts)
+                                 const vx_continuum_integrate_options *opts)
 {
   static const char fn[] = "vx_continuum_integrate";
-  vx_integrate_options o;
+  vx_continuum_integrate_options o;
   vx__cmodel c;
   vx_status st;
   size_t i;
@@ -1431,11 +1431,11 @@ vx_status vx_continuum_integrate(vx_nematic *q_out, const vx_continuum_model *mo
                       times[i], prev);
   }
   if (opts) {
-    if (opts->struct_size < sizeof(vx_integrate_options))
+    if (opts->struct_size < sizeof(vx_continuum_integrate_options))
       return vx__continuum_check_integrate_options(opts, fn);
     o = *opts;
   } else {
-    vx_integrate_options_init(&o);
+    vx_continuum_integrate_options_init(&o);
   }
   st = vx__continuum_check_integrate_options(&o, fn);
   if (st != VX_OK) return st;

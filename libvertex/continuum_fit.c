@@ -41,7 +41,7 @@
  * noise, and smooth enough in the parameters for the finite differences. */
 #define VX__FIT_ODE_TOL 1e-11
 
-void vx_fit_options_init(vx_fit_options *opts)
+void vx_continuum_fit_options_init(vx_continuum_fit_options *opts)
 {
   if (!opts) return;
   opts->struct_size = sizeof *opts;
@@ -252,7 +252,7 @@ static void vx__normal_inverse(const vx__normal *N, double C[VX_FIT_MAX_PARAMS][
     }
 }
 
-static void vx__result_header(vx_fit_result *res, const vx__fit *F,
+static void vx__result_header(vx_continuum_fit_result *res, const vx__fit *F,
                               const vx_continuum_param *params, const double *x)
 {
   size_t j;
@@ -270,7 +270,7 @@ static void vx__result_header(vx_fit_result *res, const vx__fit *F,
 /* Converged in the sense of the step_tol option: the remaining Gauss-Newton
  * step is shorter than step_tol standard errors (scaled by the reduced chi2
  * for unit weights, like the errors themselves). */
-static int vx__fit_small_step(gsl_multifit_nlinear_workspace *w, const vx_fit_options *o,
+static int vx__fit_small_step(gsl_multifit_nlinear_workspace *w, const vx_continuum_fit_options *o,
                               size_t dof, int absolute, double *dec_out)
 {
   vx__normal N;
@@ -286,8 +286,8 @@ static int vx__fit_small_step(gsl_multifit_nlinear_workspace *w, const vx_fit_op
 }
 
 /* Run the trust region from x (in/out) and fill *res. */
-static vx_status vx__fit_run(vx_fit_result *res, vx__fit *F, double *x,
-                             const vx_continuum_param *params, const vx_fit_options *o,
+static vx_status vx__fit_run(vx_continuum_fit_result *res, vx__fit *F, double *x,
+                             const vx_continuum_param *params, const vx_continuum_fit_options *o,
                              int absolute, const char *fn)
 {
   gsl_multifit_nlinear_parameters fpar = gsl_multifit_nlinear_default_parameters();
@@ -456,17 +456,17 @@ static void vx__fit_release(vx__fit *F)
 
 /* ---- validation ------------------------------------------------------ */
 
-static vx_status vx__check_fit_options(const vx_fit_options *opts, vx_fit_options *o,
+static vx_status vx__check_fit_options(const vx_continuum_fit_options *opts, vx_continuum_fit_options *o,
                                        const char *fn)
 {
   if (!opts) {
-    vx_fit_options_init(o);
+    vx_continuum_fit_options_init(o);
     return VX_OK;
   }
-  if (opts->struct_size < sizeof(vx_fit_options))
+  if (opts->struct_size < sizeof(vx_continuum_fit_options))
     return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_fit_options.struct_size is %zu, expected %zu: call vx_fit_options_init()",
-                    fn, opts->struct_size, sizeof(vx_fit_options));
+                    "%s: vx_continuum_fit_options.struct_size is %zu, expected %zu: call vx_continuum_fit_options_init()",
+                    fn, opts->struct_size, sizeof(vx_continuum_fit_options));
   *o = *opts;
   if (o->max_iterations < 1) return vx__fail(VX_ERR_INVALID_ARG, "%s: max_iterations must be >= 1", fn);
   if (!isfinite(o->xtol) || !(o->xtol > 0.0) || !isfinite(o->gtol) || o->gtol < 0.0 ||
@@ -583,7 +583,7 @@ typedef struct vx__series_ctx {
   size_t p;
   const vx_continuum_series *const *series;
   size_t n_series;
-  vx_integrate_options iopt;
+  vx_continuum_integrate_options iopt;
   vx_nematic *q;
 } vx__series_ctx;
 
@@ -654,12 +654,12 @@ static vx_status vx__check_series(const vx_continuum_series *s, size_t idx, size
   return VX_OK;
 }
 
-vx_status vx_continuum_fit_series(vx_fit_result *result, vx_continuum_model *model,
+vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_model *model,
                                   const vx_continuum_series *const *series, size_t n_series,
-                                  const vx_fit_options *opts)
+                                  const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_series";
-  vx_fit_options o;
+  vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
   double x[VX_FIT_MAX_PARAMS];
   vx__series_ctx ctx;
@@ -684,7 +684,7 @@ vx_status vx_continuum_fit_series(vx_fit_result *result, vx_continuum_model *mod
     if (st != VX_OK) return st;
     ctx.iopt = *o.integrate;
   } else {
-    vx_integrate_options_init(&ctx.iopt);
+    vx_continuum_integrate_options_init(&ctx.iopt);
     ctx.iopt.abs_tolerance = VX__FIT_ODE_TOL;
     ctx.iopt.rel_tolerance = VX__FIT_ODE_TOL;
   }
@@ -767,11 +767,11 @@ static vx_status vx__steady_resid(void *vctx, const double *x, double *f)
   return VX_OK;
 }
 
-vx_status vx_continuum_fit_steady(vx_fit_result *result, vx_continuum_model *model,
-                                  const vx_continuum_steady_data *data, const vx_fit_options *opts)
+vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_model *model,
+                                  const vx_continuum_steady_data *data, const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_steady";
-  vx_fit_options o;
+  vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
   double x[VX_FIT_MAX_PARAMS];
   vx__steady_ctx ctx;
@@ -882,15 +882,15 @@ static vx_status vx__reduced_resid(void *vctx, const double *x, double *f)
   return VX_OK;
 }
 
-vx_status vx_continuum_fit_reduced(vx_fit_result *result, vx_continuum_reduced *reduced,
+vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum_reduced *reduced,
                                    const vx_continuum_reduced_data *data,
-                                   const vx_fit_options *opts)
+                                   const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_reduced";
   const unsigned long allowed = VX_PARAM_BIT(VX_PARAM_BETA1) | VX_PARAM_BIT(VX_PARAM_BETA2) |
                                 VX_PARAM_BIT(VX_PARAM_BETA3) | VX_PARAM_BIT(VX_PARAM_BETA4) |
                                 VX_PARAM_BIT(VX_PARAM_LAMBDA0);
-  vx_fit_options o;
+  vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
   double x[VX_FIT_MAX_PARAMS];
   vx__reduced_ctx ctx;
@@ -965,11 +965,11 @@ static vx_status vx__stress_resid(void *vctx, const double *x, double *f)
   return VX_OK;
 }
 
-vx_status vx_continuum_fit_stress(vx_fit_result *result, vx_continuum_model *model,
-                                  const vx_continuum_stress_data *data, const vx_fit_options *opts)
+vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_model *model,
+                                  const vx_continuum_stress_data *data, const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_stress";
-  vx_fit_options o;
+  vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
   double x[VX_FIT_MAX_PARAMS];
   vx__stress_ctx ctx;

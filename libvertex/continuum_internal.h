@@ -45,13 +45,13 @@ vx_status vx__continuum_steady_state(const vx__cmodel *c, vx_box_mode mode, doub
 
 /* Integration on a prepared model with validated schedule, times, opts. */
 vx_status vx__continuum_integrate(vx_nematic *q_out, const vx__cmodel *c,
-                                  const vx_rate_schedule *s, vx_nematic q0, double t0,
+                                  const vx_continuum_schedule *s, vx_nematic q0, double t0,
                                   const double *times, size_t count,
-                                  const vx_integrate_options *o);
+                                  const vx_continuum_integrate_options *o);
 
 /* Validation helpers shared with the fits. */
-vx_status vx__continuum_check_schedule(const vx_rate_schedule *s, const char *fn);
-vx_status vx__continuum_check_integrate_options(const vx_integrate_options *o, const char *fn);
+vx_status vx__continuum_check_schedule(const vx_continuum_schedule *s, const char *fn);
+vx_status vx__continuum_check_integrate_options(const vx_continuum_integrate_options *o, const char *fn);
 vx_status vx__continuum_check_reduced(const vx_continuum_reduced *r, const char *fn);
 
 /* Reduced model on validated input: q^ss, delta phi^ss (Eq. D30). */

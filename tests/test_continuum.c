@@ -63,11 +63,11 @@ static vx_continuum_model nonlinear(double k1, double k3)
 static vx_status integrate_const(vx_nematic *q, const vx_continuum_model *m, vx_box_mode mode,
                                  double v0, vx_nematic q0, double T)
 {
-  vx_rate_schedule s;
-  vx_integrate_options o;
-  vx_status st = vx_rate_schedule_init(&s, mode, v0, -HUGE_VAL, HUGE_VAL);
+  vx_continuum_schedule s;
+  vx_continuum_integrate_options o;
+  vx_status st = vx_continuum_schedule_init(&s, mode, v0, -HUGE_VAL, HUGE_VAL);
   if (st != VX_OK) return st;
-  vx_integrate_options_init(&o);
+  vx_continuum_integrate_options_init(&o);
   o.abs_tolerance = INT_TOL;
   o.rel_tolerance = INT_TOL;
   return vx_continuum_integrate(q, m, &s, q0, 0.0, &T, 1, &o);
@@ -85,7 +85,7 @@ static void test_api(void)
   vx_continuum_model m, before;
   vx_nematic q = nem(0.1, -0.2), out = nem(7.0, 7.0);
   vx_continuum_reduced red;
-  vx_steady_states ss;
+  vx_continuum_roots ss;
   vx_status st;
 
   VXT_STATUS(vx_continuum_model_init(NULL, VX_MODEL_LINEAR), VX_ERR_INVALID_ARG, "init NULL");
@@ -264,7 +264,7 @@ typedef struct case1 {
 
 static void check_closed_vs_integration(const case1 *c)
 {
-  vx_steady_states ss;
+  vx_continuum_roots ss;
   vx_nematic qss, qint;
   double T, lam;
   vx_status st = vx_continuum_steady_states(&ss, &c->m, c->mode, c->v0);
@@ -441,13 +441,13 @@ static void test_acceptance1_closed_forms(void)
     int k, md, j;
     for (k = 0; k < 2; k++)
       for (md = 0; md < 2; md++) {
-        vx_rate_schedule s;
-        vx_integrate_options o;
+        vx_continuum_schedule s;
+        vx_continuum_integrate_options o;
         vx_nematic qo[5], q6, q0 = nem(0.02, -0.03);
         m = model_of(kinds[k]);
         m.psi = 0.7;
-        vx_rate_schedule_init(&s, modes[md], 0.2, 0.0, 6.0);
-        vx_integrate_options_init(&o);
+        vx_continuum_schedule_init(&s, modes[md], 0.2, 0.0, 6.0);
+        vx_continuum_integrate_options_init(&o);
         o.abs_tolerance = o.rel_tolerance = INT_TOL;
         VXT_STATUS(vx_continuum_integrate(qo, &m, &s, q0, 0.0, times, 5, &o), VX_OK, "integrate on/off");
         vx_continuum_linear_solution(&q6, &m, modes[md], 0.2, q0, 6.0);
@@ -480,7 +480,7 @@ static void test_acceptance1_expansions(void)
   printf("# ACCEPTANCE 1: small-rate expansions of App. D, error order as v0 -> 0 (expect >= 2)\n");
   for (j = 0; j < 3; j++) {
     double v0 = hs[j];
-    vx_steady_states ss;
+    vx_continuum_roots ss;
     vx_continuum_model m;
     size_t i;
     double k1 = -0.06, k3 = 0.72, c = sqrt(-k1 / (2 * k3));
@@ -608,7 +608,7 @@ static void test_roots_complete(void)
     vx_continuum_model m;
     vx_box_mode mode = (trial & 1) ? VX_BOX_SIMPLE_SHEAR : VX_BOX_PURE_SHEAR;
     double v0 = 0.3 * (vxt_uniform(&rng) - 0.5);
-    vx_steady_states ss;
+    vx_continuum_roots ss;
     size_t i;
     int k;
     if (trial % 3 == 0) {
@@ -658,7 +658,7 @@ static void test_roots_complete(void)
 
 /* ---- ACCEPTANCE 2: stability ---------------------------------------- */
 
-static int stable_count(const vx_steady_states *s) { return (int)s->n_stable; }
+static int stable_count(const vx_continuum_roots *s) { return (int)s->n_stable; }
 
 /* Size of the O(v0^2) term of the stable pure-shear root for k1 < 0:
  * with q = c + e, (6 k3 c^2 + k1) e + 6 k3 c e^2 = v0 and 6 k3 c^2 = -3 k1,
@@ -671,7 +671,7 @@ static double pure_second_order(double k1, double k3, double v0)
 
 static void test_acceptance2_stability(void)
 {
-  vx_steady_states ss;
+  vx_continuum_roots ss;
   vx_continuum_model m;
   vx_nematic q, sy;
   size_t i;
@@ -752,13 +752,13 @@ static void test_acceptance2_stability(void)
     enum { NT = 4000 };
     static double t[NT];
     static vx_nematic qt[NT];
-    vx_rate_schedule s;
-    vx_integrate_options o;
+    vx_continuum_schedule s;
+    vx_continuum_integrate_options o;
     double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
     int j;
     for (j = 0; j < NT; j++) t[j] = 1e5 + 10.0 * j;
-    vx_rate_schedule_init(&s, VX_BOX_SIMPLE_SHEAR, 1e-3, -HUGE_VAL, HUGE_VAL);
-    vx_integrate_options_init(&o);
+    vx_continuum_schedule_init(&s, VX_BOX_SIMPLE_SHEAR, 1e-3, -HUGE_VAL, HUGE_VAL);
+    vx_continuum_integrate_options_init(&o);
     o.abs_tolerance = o.rel_tolerance = 1e-10;
     VXT_STATUS(vx_continuum_integrate(qt, &m, &s, nem(0, 0), 0.0, t, NT, &o), VX_OK, "integrate (no stable state)");
     for (j = 0; j < NT; j++) {
@@ -820,7 +820,7 @@ static void test_acceptance2_stability(void)
 
 /* Recovery within 3 standard errors, and a reduced chi^2 within 4 sigma of
  * 1 (the chi^2 distribution with dof degrees has relative sd sqrt(2/dof)). */
-static void check_fit(const char *what, vx_status st, const vx_fit_result *r, const double *truth,
+static void check_fit(const char *what, vx_status st, const vx_continuum_fit_result *r, const double *truth,
                       int absolute)
 {
   size_t j;
@@ -849,8 +849,8 @@ static void test_fit_series(void)
   vx_continuum_series s1, s2;
   const vx_continuum_series *list[2];
   vx_continuum_model truth, fit, before;
-  vx_fit_result res;
-  vx_fit_options o;
+  vx_continuum_fit_result res;
+  vx_continuum_fit_options o;
   int i;
   const double sq = 0.002, ss = 0.001;
 
@@ -863,7 +863,7 @@ static void test_fit_series(void)
   /* Fig. 4: linear model, V~xx = 0.05, mu_s = 0.47, k1 = 0.40 */
   truth = model_of(VX_MODEL_LINEAR);
   vx_continuum_series_init(&s1);
-  vx_rate_schedule_init(&s1.schedule, VX_BOX_PURE_SHEAR, 0.05, 0.0, 6.0);
+  vx_continuum_schedule_init(&s1.schedule, VX_BOX_PURE_SHEAR, 0.05, 0.0, 6.0);
   s1.count = N;
   s1.t = t;
   vx_continuum_integrate(qm, &truth, &s1.schedule, nem(0, 0), 0.0, t, N, NULL);
@@ -893,8 +893,8 @@ static void test_fit_series(void)
   /* Fig. 6: nonlinear model, both rates with one (k1, k3), mu_s from stress */
   truth = model_of(VX_MODEL_NONLINEAR);
   vx_continuum_series_init(&s2);
-  vx_rate_schedule_init(&s1.schedule, VX_BOX_PURE_SHEAR, 0.05, 0.0, 6.0);
-  vx_rate_schedule_init(&s2.schedule, VX_BOX_PURE_SHEAR, 0.20, 0.0, 6.0);
+  vx_continuum_schedule_init(&s1.schedule, VX_BOX_PURE_SHEAR, 0.05, 0.0, 6.0);
+  vx_continuum_schedule_init(&s2.schedule, VX_BOX_PURE_SHEAR, 0.20, 0.0, 6.0);
   vx_continuum_integrate(qm, &truth, &s1.schedule, nem(0, 0), 0.0, t, N, NULL);
   for (i = 0; i < N; i++) {
     qx[i] = qm[i].xx + sq * vxt_normal(&rng);
@@ -950,7 +950,7 @@ static void test_fit_series(void)
   fit.k1 = 1.5;
   fit.k3 = 0.5;
   before = fit;
-  vx_fit_options_init(&o);
+  vx_continuum_fit_options_init(&o);
   o.max_iterations = 1;
   VXT_STATUS(vx_continuum_fit_series(&res, &fit, list, 2, &o), VX_ERR_NOT_CONVERGED,
              "one iteration from far away");
@@ -983,7 +983,7 @@ static void test_fit_steady(void)
   const double rows[2][2] = {{-0.06, 0.72}, {0.61, 14.06}};
   double qx[N], qy[N], sg[N];
   vx_continuum_steady_data d;
-  vx_fit_result res;
+  vx_continuum_fit_result res;
   int r, i;
   for (r = 0; r < 2; r++) {
     vx_continuum_model truth = nonlinear(rows[r][0], rows[r][1]), fit;
@@ -1064,7 +1064,7 @@ static void test_fit_reduced_and_stress(void)
   double v0[NRED], psi[NRED], q[NRED], dphi[NRED], sq[NRED], sp[NRED], st_[NRED], ss[NRED];
   vx_continuum_reduced truth, fit;
   vx_continuum_reduced_data d;
-  vx_fit_result res;
+  vx_continuum_fit_result res;
   double tv[5];
   int k, rep;
   double z2 = 0;
@@ -1157,7 +1157,7 @@ static void test_fit_reduced_and_stress(void)
   {
     vx_continuum_model mt = model_of(VX_MODEL_ANISOTROPIC_NONLINEAR), mf;
     vx_continuum_steady_data sdat;
-    vx_fit_options o;
+    vx_continuum_fit_options o;
     double pv[NPSI], pp[NPSI], px[NPSI], py[NPSI];
     int i;
     for (i = 0; i < NPSI; i++) {
@@ -1176,7 +1176,7 @@ static void test_fit_reduced_and_stress(void)
     sdat.psi = pp;
     sdat.q_xx = px;
     sdat.q_xy = py;
-    vx_fit_options_init(&o);
+    vx_continuum_fit_options_init(&o);
     o.free_params = VX_PARAM_BIT(VX_PARAM_K1) | VX_PARAM_BIT(VX_PARAM_GAMMA0) |
                     VX_PARAM_BIT(VX_PARAM_LAMBDA1);
     mf = model_of(VX_MODEL_ANISOTROPIC_NONLINEAR);
@@ -1333,38 +1333,38 @@ static double smooth_rate(double t, void *user)
 static void test_acceptance5_no_abort(void)
 {
   vx_continuum_model m = model_of(VX_MODEL_NONLINEAR);
-  vx_rate_schedule s;
-  vx_integrate_options o;
+  vx_continuum_schedule s;
+  vx_continuum_integrate_options o;
   vx_nematic q[3];
   double t3[3] = {1.0, 2.0, 3.0}, bad_t[3] = {1.0, 0.5, 2.0};
-  vx_fit_result res;
+  vx_continuum_fit_result res;
   vx_continuum_series ser;
   const vx_continuum_series *list[1];
   double ts[2] = {1.0, 2.0}, qs[2] = {0.1, 0.2};
   vx_continuum_reduced red;
   vx_continuum_reduced_data rd;
   vx_continuum_stress_data sd;
-  vx_fit_options fo;
+  vx_continuum_fit_options fo;
 
   printf("# ACCEPTANCE 5: bad input that would make GSL call its (aborting) handler\n");
-  vx_rate_schedule_init(&s, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
-  vx_integrate_options_init(&o);
+  vx_continuum_schedule_init(&s, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
+  vx_continuum_integrate_options_init(&o);
   /* gsl_odeiv2_control_init: negative tolerance -> GSL_ERROR */
   o.abs_tolerance = -1e-9;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_INVALID_ARG,
              "negative tolerance");
-  vx_integrate_options_init(&o);
+  vx_continuum_integrate_options_init(&o);
   o.abs_tolerance = o.rel_tolerance = 0.0;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_INVALID_ARG,
              "both tolerances 0");
-  vx_integrate_options_init(&o);
+  vx_continuum_integrate_options_init(&o);
   o.initial_step = 0.0; /* odeiv2 driver/evolve: zero or wrong-direction step -> GSL_ERROR */
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_INVALID_ARG,
              "zero initial step");
   o.initial_step = NAN;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_INVALID_ARG,
              "NaN initial step");
-  vx_integrate_options_init(&o);
+  vx_continuum_integrate_options_init(&o);
   o.struct_size = 3;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_INVALID_ARG,
              "options struct_size");
@@ -1378,11 +1378,11 @@ static void test_acceptance5_no_abort(void)
   s.t_off = -1.0;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, NULL), VX_ERR_INVALID_ARG,
              "t_off < t_on");
-  VXT_STATUS(vx_rate_schedule_init(&s, VX_BOX_FIXED, 0.1, 0.0, 1.0), VX_ERR_INVALID_ARG,
+  VXT_STATUS(vx_continuum_schedule_init(&s, VX_BOX_FIXED, 0.1, 0.0, 1.0), VX_ERR_INVALID_ARG,
              "fixed box with a rate");
   /* failures during integration: divergence (k3 < 0 blows up in finite
    * time), a NaN from the user's rate, a step budget, stiffness */
-  vx_rate_schedule_init(&s, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
+  vx_continuum_schedule_init(&s, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
   m.k3 = -1.0;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(1.0, 0), 0.0, t3, 3, NULL), VX_ERR_NUMERIC,
              "finite-time blow-up (k3 < 0)");
@@ -1394,7 +1394,7 @@ static void test_acceptance5_no_abort(void)
   s.rate_fn = smooth_rate;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, NULL), VX_OK, "smooth rate_fn");
   s.rate_fn = NULL;
-  vx_integrate_options_init(&o);
+  vx_continuum_integrate_options_init(&o);
   o.max_steps = 3;
   VXT_STATUS(vx_continuum_integrate(q, &m, &s, nem(0, 0), 0.0, t3, 3, &o), VX_ERR_NOT_CONVERGED,
              "step budget");
@@ -1414,7 +1414,7 @@ static void test_acceptance5_no_abort(void)
   /* multifit_nlinear_alloc with n < p, and n == p (no dof) -> refused first */
   m = model_of(VX_MODEL_NONLINEAR);
   vx_continuum_series_init(&ser);
-  vx_rate_schedule_init(&ser.schedule, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
+  vx_continuum_schedule_init(&ser.schedule, VX_BOX_PURE_SHEAR, 0.1, 0.0, HUGE_VAL);
   ser.count = 1;
   ser.t = ts;
   ser.q_xx = qs;
@@ -1447,11 +1447,11 @@ static void test_acceptance5_no_abort(void)
     sd.stress = nan_s;
     VXT_STATUS(vx_continuum_fit_stress(&res, &m, &sd, NULL), VX_ERR_INVALID_ARG, "NaN data");
   }
-  vx_fit_options_init(&fo);
+  vx_continuum_fit_options_init(&fo);
   fo.xtol = 0.0;
   sd.stress = qs;
   VXT_STATUS(vx_continuum_fit_stress(&res, &m, &sd, &fo), VX_ERR_INVALID_ARG, "xtol = 0");
-  vx_fit_options_init(&fo);
+  vx_continuum_fit_options_init(&fo);
   fo.free_params = 1UL << 30;
   VXT_STATUS(vx_continuum_fit_stress(&res, &m, &sd, &fo), VX_ERR_INVALID_ARG, "unknown parameter bit");
   fo.free_params = VX_PARAM_BIT(VX_PARAM_K1);

@@ -201,7 +201,7 @@ VX_API vx_status vx_continuum_stability(vx_tensor *S, double eig_re[2], double e
 /* Steady states                                                       */
 /* ------------------------------------------------------------------ */
 
-/** @brief Capacity of ::vx_steady_states: dq/dt = 0 is a pair of
+/** @brief Capacity of ::vx_continuum_roots: dq/dt = 0 is a pair of
  *         polynomial equations of degree <= 3 in one unknown (isotropic) or
  *         two conics (Eq. 13), so there are at most 4 isolated real roots
  *         (Bezout). @since 0.1 */
@@ -211,28 +211,28 @@ VX_API vx_status vx_continuum_stability(vx_tensor *S, double eig_re[2], double e
  * @brief One real steady state and its linear stability.
  * @since 0.1
  */
-typedef struct vx_steady_root {
+typedef struct vx_continuum_root {
   vx_nematic q;     /**< Steady elongation q^ss. */
   double eig_re[2]; /**< Real parts of the stability-matrix eigenvalues [1/tau], largest first. */
   double eig_im[2]; /**< Imaginary parts. */
   int stable;       /**< 1 if linearly stable: both real parts < 0 (beyond round-off); at v0 = 0 the
                          zero eigenvalue of the rotation mode of the isotropic nonlinear model is
                          neutral and not counted. 0 otherwise. */
-} vx_steady_root;
+} vx_continuum_root;
 
 /**
  * @brief Every isolated real steady state of a model at one rate.
  * @since 0.1
  */
-typedef struct vx_steady_states {
-  size_t struct_size; /**< sizeof(vx_steady_states); set by vx_continuum_steady_states(). */
+typedef struct vx_continuum_roots {
+  size_t struct_size; /**< sizeof(vx_continuum_roots); set by vx_continuum_steady_states(). */
   size_t count;       /**< Number of roots found (0 .. VX_CONTINUUM_MAX_ROOTS). */
-  vx_steady_root root[VX_CONTINUUM_MAX_ROOTS]; /**< The roots, in no particular order. */
+  vx_continuum_root root[VX_CONTINUUM_MAX_ROOTS]; /**< The roots, in no particular order. */
   size_t n_stable;    /**< How many of them are stable. */
   size_t selected;    /**< Index of the stable root vx_continuum_steady_state() returns: the stable
                            root of smallest |q| (ties: larger q_xx, then larger q_xy); == count when
                            none is stable. */
-} vx_steady_states;
+} vx_continuum_roots;
 
 /**
  * @brief All real steady states of @p model at constant rate @p v0, each
@@ -260,13 +260,13 @@ typedef struct vx_steady_states {
  *         overflow.
  * @since 0.1
  */
-VX_API vx_status vx_continuum_steady_states(vx_steady_states *states,
+VX_API vx_status vx_continuum_steady_states(vx_continuum_roots *states,
                                             const vx_continuum_model *model, vx_box_mode mode,
                                             double v0);
 
 /**
  * @brief The stable steady state of @p model at rate @p v0 (the root
- *        vx_steady_states.selected of vx_continuum_steady_states()).
+ *        vx_continuum_roots.selected of vx_continuum_steady_states()).
  * @param[out] q     Stable q^ss; unchanged on error.
  * @param[in]  model Model (borrowed).
  * @param[in]  mode  VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR.
@@ -413,7 +413,7 @@ VX_API vx_status vx_continuum_reduced_susceptibility(double *dq_dv,
  *        called the integrator, many times, at increasing and repeated t.
  * @since 0.1
  */
-typedef double (*vx_rate_fn)(double t, void *user);
+typedef double (*vx_continuum_rate_fn)(double t, void *user);
 
 /**
  * @brief Imposed rate protocol (a value type, fixed layout).
@@ -425,14 +425,14 @@ typedef double (*vx_rate_fn)(double t, void *user);
  * jumps.
  * @since 0.1
  */
-typedef struct vx_rate_schedule {
+typedef struct vx_continuum_schedule {
   vx_box_mode mode; /**< VX_BOX_PURE_SHEAR, VX_BOX_SIMPLE_SHEAR, or VX_BOX_FIXED (rate 0, no rate_fn). */
   double rate;      /**< Rate while on [1/tau]. */
   double t_on;      /**< Switch-on time [tau]; may be -HUGE_VAL. */
   double t_off;     /**< Switch-off time [tau], >= t_on; may be HUGE_VAL (never off). */
-  vx_rate_fn rate_fn; /**< Optional v0(t); NULL for the on/off protocol. */
+  vx_continuum_rate_fn rate_fn; /**< Optional v0(t); NULL for the on/off protocol. */
   void *user;       /**< Passed to rate_fn (borrowed). */
-} vx_rate_schedule;
+} vx_continuum_schedule;
 
 /**
  * @brief Fill @p schedule with an on/off protocol (rate_fn = NULL).
@@ -446,7 +446,7 @@ typedef struct vx_rate_schedule {
  *         (then @p schedule is unchanged).
  * @since 0.1
  */
-VX_API vx_status vx_rate_schedule_init(vx_rate_schedule *schedule, vx_box_mode mode, double rate,
+VX_API vx_status vx_continuum_schedule_init(vx_continuum_schedule *schedule, vx_box_mode mode, double rate,
                                        double t_on, double t_off);
 
 /**
@@ -454,21 +454,21 @@ VX_API vx_status vx_rate_schedule_init(vx_rate_schedule *schedule, vx_box_mode m
  *        embedded Runge-Kutta Prince-Dormand 8(9), adaptive).
  * @since 0.1
  */
-typedef struct vx_integrate_options {
-  size_t struct_size;   /**< sizeof(vx_integrate_options); set by vx_integrate_options_init(). */
+typedef struct vx_continuum_integrate_options {
+  size_t struct_size;   /**< sizeof(vx_continuum_integrate_options); set by vx_continuum_integrate_options_init(). */
   double abs_tolerance; /**< Absolute local error per step. Default 1e-12. >= 0. */
   double rel_tolerance; /**< Relative local error per step. Default 1e-12. >= 0; abs + rel > 0. */
   double initial_step;  /**< First trial step [tau]. Default 1e-3. > 0. */
   size_t max_steps;     /**< Step budget for one call (accepted steps). Default 10000000. >= 1. */
   double max_norm;      /**< |q| above this is reported as divergence. Default 1e6. > 0. */
-} vx_integrate_options;
+} vx_continuum_integrate_options;
 
 /**
  * @brief Fill @p opts with the documented defaults.
  * @param[out] opts Options to initialise; NULL is ignored.
  * @since 0.1
  */
-VX_API void vx_integrate_options_init(vx_integrate_options *opts);
+VX_API void vx_continuum_integrate_options_init(vx_continuum_integrate_options *opts);
 
 /**
  * @brief Integrate the shear decomposition dq/dt = v~(t) - r(q) - corot.
@@ -492,9 +492,9 @@ VX_API void vx_integrate_options_init(vx_integrate_options *opts);
  * @since 0.1
  */
 VX_API vx_status vx_continuum_integrate(vx_nematic *q_out, const vx_continuum_model *model,
-                                        const vx_rate_schedule *schedule, vx_nematic q0, double t0,
+                                        const vx_continuum_schedule *schedule, vx_nematic q0, double t0,
                                         const double *times, size_t count,
-                                        const vx_integrate_options *opts);
+                                        const vx_continuum_integrate_options *opts);
 
 /* ------------------------------------------------------------------ */
 /* Fits (GSL multifit_nlinear, trust region / Levenberg-Marquardt)     */
@@ -532,7 +532,7 @@ typedef enum vx_continuum_param {
 /** @brief Number of ::vx_continuum_param values. @since 0.1 */
 #define VX_PARAM_COUNT 21
 
-/** @brief Bit of parameter @p p in vx_fit_options.free_params. @since 0.1 */
+/** @brief Bit of parameter @p p in vx_continuum_fit_options.free_params. @since 0.1 */
 #define VX_PARAM_BIT(p) (1UL << (unsigned)(p))
 
 /** @brief Most parameters one fit can vary. @since 0.1 */
@@ -550,8 +550,8 @@ VX_API const char *vx_continuum_param_name(vx_continuum_param param);
  * @brief Options of the fit entry points.
  * @since 0.1
  */
-typedef struct vx_fit_options {
-  size_t struct_size;        /**< sizeof(vx_fit_options); set by vx_fit_options_init(). */
+typedef struct vx_continuum_fit_options {
+  size_t struct_size;        /**< sizeof(vx_continuum_fit_options); set by vx_continuum_fit_options_init(). */
   unsigned long free_params; /**< OR of VX_PARAM_BIT(); 0 (default) means the entry point's default set
                                   (documented per entry point). Other parameters stay at their input values. */
   size_t max_iterations;     /**< Trust-region iterations. Default 200. >= 1. */
@@ -562,16 +562,16 @@ typedef struct vx_fit_options {
                                   like std_error); this also decides whether a stall of the trust
                                   region (no cost decrease possible at round-off) is a minimum.
                                   Default 1e-3. >= 0. */
-  const vx_integrate_options *integrate; /**< Integrator of vx_continuum_fit_series(); NULL = defaults with
+  const vx_continuum_integrate_options *integrate; /**< Integrator of vx_continuum_fit_series(); NULL = defaults with
                                               abs/rel tolerance 1e-11. Borrowed. */
-} vx_fit_options;
+} vx_continuum_fit_options;
 
 /**
  * @brief Fill @p opts with the documented defaults.
  * @param[out] opts Options to initialise; NULL is ignored.
  * @since 0.1
  */
-VX_API void vx_fit_options_init(vx_fit_options *opts);
+VX_API void vx_continuum_fit_options_init(vx_continuum_fit_options *opts);
 
 /**
  * @brief Result of a fit.
@@ -582,8 +582,8 @@ VX_API void vx_fit_options_init(vx_fit_options *opts);
  * are scaled by sqrt(reduced_chi2).
  * @since 0.1
  */
-typedef struct vx_fit_result {
-  size_t struct_size; /**< sizeof(vx_fit_result); set by the fit. */
+typedef struct vx_continuum_fit_result {
+  size_t struct_size; /**< sizeof(vx_continuum_fit_result); set by the fit. */
   size_t n_params;    /**< Number of fitted parameters p. */
   vx_continuum_param param[VX_FIT_MAX_PARAMS]; /**< Which parameter each entry is (ascending enum order). */
   double value[VX_FIT_MAX_PARAMS];     /**< Fitted values. */
@@ -596,7 +596,7 @@ typedef struct vx_fit_result {
   int errors_scaled;  /**< 1 if std_error was scaled by sqrt(reduced_chi2) (unit weights). */
   size_t iterations;  /**< Trust-region iterations taken. */
   size_t evaluations; /**< Model evaluations (residual vectors), including finite differences. */
-} vx_fit_result;
+} vx_continuum_fit_result;
 
 /**
  * @brief One time series of a run (for vx_continuum_fit_series()).
@@ -608,7 +608,7 @@ typedef struct vx_fit_result {
  */
 typedef struct vx_continuum_series {
   size_t struct_size;          /**< sizeof(vx_continuum_series); set by vx_continuum_series_init(). */
-  vx_rate_schedule schedule;   /**< Rate protocol of the run. Default: pure shear, rate 0, always on. */
+  vx_continuum_schedule schedule;   /**< Rate protocol of the run. Default: pure shear, rate 0, always on. */
   vx_nematic q0;               /**< Elongation at t0. Default 0. */
   double t0;                   /**< Start time [tau]. Default 0. */
   size_t count;                /**< Number of samples. */
@@ -662,9 +662,9 @@ VX_API void vx_continuum_series_init(vx_continuum_series *series);
  *         VX_ERR_NOMEM.
  * @since 0.1
  */
-VX_API vx_status vx_continuum_fit_series(vx_fit_result *result, vx_continuum_model *model,
+VX_API vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_model *model,
                                          const vx_continuum_series *const *series, size_t n_series,
-                                         const vx_fit_options *opts);
+                                         const vx_continuum_fit_options *opts);
 
 /**
  * @brief Steady-state data: elongation at several rates (for
@@ -711,9 +711,9 @@ VX_API void vx_continuum_steady_data_init(vx_continuum_steady_data *data);
  *         at some rate; VX_ERR_NOT_CONVERGED; VX_ERR_NUMERIC; VX_ERR_NOMEM.
  * @since 0.1
  */
-VX_API vx_status vx_continuum_fit_steady(vx_fit_result *result, vx_continuum_model *model,
+VX_API vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_model *model,
                                          const vx_continuum_steady_data *data,
-                                         const vx_fit_options *opts);
+                                         const vx_continuum_fit_options *opts);
 
 /**
  * @brief Anisotropic steady-state data (paper Fig. 7): norm and angle of
@@ -755,9 +755,9 @@ VX_API void vx_continuum_reduced_data_init(vx_continuum_reduced_data *data);
  *         VX_ERR_NUMERIC; VX_ERR_NOMEM (as for vx_continuum_fit_steady()).
  * @since 0.1
  */
-VX_API vx_status vx_continuum_fit_reduced(vx_fit_result *result, vx_continuum_reduced *reduced,
+VX_API vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum_reduced *reduced,
                                           const vx_continuum_reduced_data *data,
-                                          const vx_fit_options *opts);
+                                          const vx_continuum_fit_options *opts);
 
 /**
  * @brief Stress-magnitude data (paper Fig. 9, and Fig. 5B): |Sigma~^ss|
@@ -799,9 +799,9 @@ VX_API void vx_continuum_stress_data_init(vx_continuum_stress_data *data);
  *         VX_ERR_NOMEM (as for vx_continuum_fit_series()).
  * @since 0.1
  */
-VX_API vx_status vx_continuum_fit_stress(vx_fit_result *result, vx_continuum_model *model,
+VX_API vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_model *model,
                                          const vx_continuum_stress_data *data,
-                                         const vx_fit_options *opts);
+                                         const vx_continuum_fit_options *opts);
 
 #ifdef __cplusplus
 }
