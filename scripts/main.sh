@@ -1,0 +1,139 @@
+#!/bin/bash
+# The main-job command of libvertex (README):   bash scripts/main.sh
+#
+# On a fresh Debian 12 machine (as root) it first installs the Debian
+# packages that are missing, then
+#   1. builds build-main/ (buildtype=release),
+#   2. runs the benchmark build-main/examples/bench_relax if it was built,
+#   3. runs every figure program build-main/examples/fig* at quick scale:
+#      `fig... --scale quick --out figures/`,
+#   4. writes figures/index.md: what was run, its exit status, the files it
+#      produced; each program's output is kept in figures/NAME.log.
+# It prints every command it runs. Exit status 0 only if everything it ran
+# succeeded.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
+  libopenblas0-serial python3 binutils gnuplot-nox)
+
+# install_missing PACKAGE...: apt-get install those not installed yet
+install_missing() {
+  local missing=() p
+  if ! command -v dpkg-query >/dev/null 2>&1; then
+    echo "== no dpkg-query: not a Debian system, assuming these are present: $*"
+    return 0
+  fi
+  for p in "$@"; do
+    if ! dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q ' installed$'; then
+      missing+=("$p")
+    fi
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    echo "== all required Debian packages are installed"
+    return 0
+  fi
+  echo "== installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then
+      sudo=(sudo)
+    else
+      echo "error: packages missing (${missing[*]}) and not root (no sudo): install them and rerun" >&2
+      exit 1
+    fi
+  fi
+  "${sudo[@]}" apt-get update
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "${missing[@]}"
+}
+
+install_missing "${packages[@]}"
+
+build="build-main"
+out="figures"
+if [ -f "$build/meson-private/coredata.dat" ]; then
+  echo "== meson setup --reconfigure $build --buildtype=release"
+  meson setup --reconfigure "$build" --buildtype=release
+else
+  rm -rf "$build"
+  echo "== meson setup $build --buildtype=release"
+  meson setup "$build" --buildtype=release
+fi
+echo "== ninja -C $build"
+ninja -C "$build"
+
+mkdir -p "$out"
+index=$out/index.md
+entries=()
+failures=0
+stamp=$(mktemp)
+trap 'rm -f "$stamp"' EXIT
+
+# run NAME COMMAND...: run the command, keep its output in $out/NAME.log and
+# record the command, its status and the files it created or changed under
+# $out/
+run() {
+  local name=$1 rc start end files
+  shift
+  echo
+  echo "== running: $*   (output also in $out/$name.log)"
+  touch "$stamp"
+  start=$(date +%s)
+  set +e
+  "$@" 2>&1 | tee "$out/$name.log"
+  rc=${PIPESTATUS[0]}
+  set -e
+  end=$(date +%s)
+  files=$(find "$out" -type f -newer "$stamp" ! -name index.md | sort | sed "s|^$out/||" | tr '\n' ' ')
+  if [ "$rc" -ne 0 ]; then
+    echo "error: '$*' exited with status $rc" >&2
+    failures=$((failures + 1))
+  fi
+  entries+=("| \`$name\` | \`$*\` | $rc | $((end - start)) s | ${files:-(none)} |")
+}
+
+bench=$build/examples/bench_relax
+if [ -x "$bench" ]; then
+  run bench_relax "$bench"
+else
+  echo "== $bench was not built (no benchmark in this version): skipped"
+fi
+
+nfig=0
+for prog in "$build"/examples/fig*; do
+  if [ ! -f "$prog" ] || [ ! -x "$prog" ]; then continue; fi
+  nfig=$((nfig + 1))
+  run "$(basename "$prog")" "$prog" --scale quick --out "$out/"
+done
+if [ "$nfig" -eq 0 ]; then
+  echo "== no figure program ($build/examples/fig*) exists in this version: no figure reproduced"
+fi
+
+{
+  echo "# What \`bash scripts/main.sh\` ran"
+  echo
+  echo "Written by scripts/main.sh on $(date -u '+%Y-%m-%d %H:%M UTC') from commit" \
+    "$(git rev-parse --short HEAD 2>/dev/null || echo unknown), build $build (release)."
+  echo
+  if [ "${#entries[@]}" -eq 0 ]; then
+    echo "Nothing was run: neither \`examples/bench_relax\` nor any \`examples/fig*\` program" \
+      "is built by this version of libvertex."
+  else
+    echo "| program | command | exit status | wall time | files written to $out/ |"
+    echo "| --- | --- | --- | --- | --- |"
+    printf '%s\n' "${entries[@]}"
+  fi
+  if [ "$nfig" -eq 0 ]; then
+    echo
+    echo "No figure program exists yet, so no figure of the paper was reproduced."
+  fi
+} > "$index"
+
+echo
+echo "== wrote $index:"
+cat "$index"
+if [ "$failures" -ne 0 ]; then
+  echo "error: $failures program(s) failed (see above and $index)" >&2
+  exit 1
+fi

@@ -1,0 +1,128 @@
+#!/bin/bash
+# The test command of libvertex (README):   bash scripts/test.sh
+#
+# On a fresh Debian 12 machine (as root) it first installs the Debian
+# packages that are missing, then runs the whole test suite twice:
+#   1. build-test/  plain build, -Dwerror=true (also builds the Doxygen
+#                   reference and checks it has no warning)
+#   2. build-asan/  -Db_sanitize=address,undefined -Db_lundef=false
+#                   -Dwerror=true, with LeakSanitizer on
+# Both build directories are wiped and rebuilt from scratch. The last line
+# printed is the sum over both runs: "N passed, M failed, K skipped"
+# (a build that fails counts as one failure). Exit status 0 only if nothing
+# failed.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+root=$(pwd)
+
+packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
+  libopenblas0-serial python3 binutils doxygen)
+
+# install_missing PACKAGE...: apt-get install those not installed yet
+install_missing() {
+  local missing=() p
+  if ! command -v dpkg-query >/dev/null 2>&1; then
+    echo "== no dpkg-query: not a Debian system, assuming these are present: $*"
+    return 0
+  fi
+  for p in "$@"; do
+    if ! dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q ' installed$'; then
+      missing+=("$p")
+    fi
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    echo "== all required Debian packages are installed"
+    return 0
+  fi
+  echo "== installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then
+      sudo=(sudo)
+    else
+      echo "error: packages missing (${missing[*]}) and not root (no sudo): install them and rerun" >&2
+      exit 1
+    fi
+  fi
+  "${sudo[@]}" apt-get update
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "${missing[@]}"
+}
+
+install_missing "${packages[@]}"
+
+total_pass=0
+total_fail=0
+total_skip=0
+report=()
+
+# run_suite DIR [MESON_SETUP_OPTION...]: fresh configure, build, test; adds
+# the results of DIR/meson-logs/testlog.json to the totals
+run_suite() {
+  local dir=$1
+  shift
+  echo
+  echo "== $dir: meson setup $* "
+  if [ -d "$dir" ]; then
+    rm -rf "$dir"
+  fi
+  if ! meson setup "$dir" "$@"; then
+    echo "error: meson setup of $dir failed (see $dir/meson-logs/meson-log.txt)" >&2
+    total_fail=$((total_fail + 1))
+    report+=("$dir: meson setup FAILED")
+    return 0
+  fi
+  echo "== $dir: ninja"
+  if ! ninja -C "$dir"; then
+    echo "error: building $dir failed (compiler output above)" >&2
+    total_fail=$((total_fail + 1))
+    report+=("$dir: build FAILED")
+    return 0
+  fi
+  echo "== $dir: meson test"
+  local rc=0
+  meson test -C "$dir" --print-errorlogs "${test_args[@]}" || rc=$?
+  local log=$dir/meson-logs/testlog.json
+  if [ ! -f "$log" ]; then
+    echo "error: meson test wrote no $log (exit status $rc)" >&2
+    total_fail=$((total_fail + 1))
+    report+=("$dir: meson test FAILED to run (exit status $rc)")
+    return 0
+  fi
+  local results pass fail skip
+  results=$(grep -o '"result": "[A-Z]*"' "$log" | sed 's/.*: "//; s/"$//' || true)
+  pass=$(printf '%s\n' "$results" | grep -cxE 'OK|EXPECTEDFAIL' || true)
+  skip=$(printf '%s\n' "$results" | grep -cx 'SKIP' || true)
+  fail=$(printf '%s\n' "$results" | grep -cxE 'FAIL|TIMEOUT|ERROR|UNEXPECTEDPASS' || true)
+  if [ "$pass" -eq 0 ] && [ "$fail" -eq 0 ]; then
+    echo "error: $dir ran no test" >&2
+    fail=1
+  fi
+  if [ "$rc" -ne 0 ] && [ "$fail" -eq 0 ]; then
+    echo "error: meson test exited with status $rc but logged no failure" >&2
+    fail=1
+  fi
+  total_pass=$((total_pass + pass))
+  total_fail=$((total_fail + fail))
+  total_skip=$((total_skip + skip))
+  report+=("$dir: $pass passed, $fail failed, $skip skipped")
+}
+
+test_args=()
+run_suite build-test -Dwerror=true
+
+# Sanitizer run: leaks are errors; UB stops the test with a stack trace.
+# The documentation is built and checked by the plain run only.
+export ASAN_OPTIONS=detect_leaks=1
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+test_args=(--timeout-multiplier 3)
+run_suite build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
+  -Ddocs=disabled
+
+echo
+echo "== summary ($root)"
+for line in "${report[@]}"; do
+  echo "   $line"
+done
+echo "$total_pass passed, $total_fail failed, $total_skip skipped"
+[ "$total_fail" -eq 0 ]

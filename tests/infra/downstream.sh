@@ -1,0 +1,252 @@
+#!/bin/bash
+# Downstream test of libvertex (registered by tests/infra/meson.build).
+#
+# usage: downstream.sh BUILD_DIR DOWNSTREAM_DIR SOURCE_ROOT
+# environment (set by meson): VX_MESON, VX_PKG_CONFIG, VX_CC, VX_CXX (empty:
+# no C++ compiler), VX_SANITIZE (meson's b_sanitize value).
+#
+# 1. `meson install --destdir TMP` of the build tree BUILD_DIR.
+# 2. Checks the installed tree: vertex.pc (found wherever the libdir is,
+#    e.g. lib/x86_64-linux-gnu/pkgconfig on Debian), the headers, no
+#    fault-injection header, no RPATH/RUNPATH into the build tree.
+# 3. pkg-config: --libs is -L<installed libdir> -lvertex and nothing else;
+#    CHOLMOD and GSL appear only with --static (Requires.private /
+#    Libs.private); --cflags names the installed include dir.
+# 4. Builds DOWNSTREAM_DIR/hello.c (C99) and hello.cpp (C++11) in a
+#    temporary directory outside the source and build trees with only
+#    `pkg-config --cflags --libs vertex`, runs them with LD_LIBRARY_PATH set
+#    to the installed libdir, and checks: exit 0 (max force < 1e-8), the
+#    installed library is the one loaded, the version printed is the one in
+#    the installed vertex/version.h, the energy is finite, and the C and C++
+#    outputs are identical.
+# 5. The README's C example is hello.c verbatim (so the README's code is the
+#    code this test compiles).
+# Exit 77 (skip) when pkg-config or meson is missing; when only the C++
+# compiler is missing the C half runs and the test then exits 77.
+set -euo pipefail
+
+if [ "$#" -ne 3 ]; then
+  echo "usage: $0 BUILD_DIR DOWNSTREAM_DIR SOURCE_ROOT" >&2
+  exit 2
+fi
+build=$1
+srcdir=$2
+root=$3
+meson=${VX_MESON:-}
+pkgconfig=${VX_PKG_CONFIG:-}
+cc=${VX_CC:-cc}
+cxx=${VX_CXX:-}
+sanitize=${VX_SANITIZE:-none}
+
+if [ -z "$pkgconfig" ] || ! command -v "$pkgconfig" >/dev/null 2>&1; then
+  echo "SKIP: pkg-config not found (Debian: pkg-config)"
+  exit 77
+fi
+if [ -z "$meson" ] || ! command -v "$meson" >/dev/null 2>&1; then
+  echo "SKIP: the meson executable was not found on PATH, cannot run 'meson install'"
+  exit 77
+fi
+
+passed=0
+failed=0
+ok() { passed=$((passed + 1)); echo "ok   $*"; }
+fail() { failed=$((failed + 1)); echo "FAIL $*"; }
+finish() {
+  echo "$passed passed, $failed failed"
+  if [ "$failed" -ne 0 ]; then exit 1; fi
+  exit "${1:-0}"
+}
+# die MESSAGE: a failure after which nothing else can be checked
+die() { fail "$*"; finish; }
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/vx-downstream.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+dest=$tmp/destdir
+work=$tmp/work
+mkdir -p "$work"
+
+# --- 1. install --------------------------------------------------------------
+if "$meson" install -C "$build" --destdir "$dest" --no-rebuild > "$tmp/install.log" 2>&1; then
+  ok "meson install -C $build --destdir $dest"
+else
+  cat "$tmp/install.log"
+  die "meson install -C $build --destdir $dest failed (log above)"
+fi
+
+# --- 2. installed tree -------------------------------------------------------
+find "$dest" -name vertex.pc -path '*/pkgconfig/*' > "$tmp/pc.txt"
+if [ "$(wc -l < "$tmp/pc.txt")" -ne 1 ]; then
+  echo "installed files:"; (cd "$dest" && find . -type f | sort)
+  die "expected exactly one installed pkgconfig/vertex.pc, found $(wc -l < "$tmp/pc.txt")"
+fi
+pcfile=$(cat "$tmp/pc.txt")
+ok "installed ${pcfile#"$dest"}"
+
+# The .pc file names the configured prefix (/usr/local ...); the sysroot
+# variable makes pkg-config prefix every -I and -L with the staging DESTDIR.
+pcdir=$(dirname "$pcfile")
+export PKG_CONFIG_PATH="$pcdir${PKG_CONFIG_PATH:+:$PKG_CONFIG_PATH}"
+export PKG_CONFIG_SYSROOT_DIR=$dest
+
+pc() { "$pkgconfig" "$@" vertex; }
+if ! cflags=$(pc --cflags) || ! libs=$(pc --libs) || ! static_libs=$(pc --static --libs); then
+  die "pkg-config cannot resolve vertex (Requires.private of vertex.pc not installed?)"
+fi
+echo "     pkg-config --cflags vertex:        $cflags"
+echo "     pkg-config --libs vertex:          $libs"
+echo "     pkg-config --static --libs vertex: $static_libs"
+
+incdir=""
+for f in $cflags; do
+  case $f in -I"$dest"/*) [ -z "$incdir" ] && incdir=${f#-I} ;; esac
+done
+libdir=""
+other_libs=""
+for f in $libs; do
+  case $f in
+    -L"$dest"/*) [ -z "$libdir" ] && libdir=${f#-L} ;;
+    -lvertex) ;;
+    *) other_libs="$other_libs $f" ;;
+  esac
+done
+[ -n "$incdir" ] || die "pkg-config --cflags vertex has no -I into the installed tree: '$cflags'"
+[ -n "$libdir" ] || die "pkg-config --libs vertex has no -L into the installed tree: '$libs'"
+
+if [ -f "$incdir/vertex.h" ] && [ -f "$incdir/vertex/common.h" ]; then
+  ok "headers installed in ${incdir#"$dest"} (vertex.h, vertex/*.h)"
+else
+  fail "vertex.h or vertex/common.h missing under ${incdir#"$dest"}"
+fi
+if [ -e "$incdir/vertex/fault.h" ]; then
+  fail "vertex/fault.h is installed (test-only header, not part of the API)"
+else
+  ok "vertex/fault.h (test-only) is not installed"
+fi
+if [ -f "$libdir/libvertex.so" ]; then
+  ok "libvertex.so installed in ${libdir#"$dest"}"
+else
+  fail "libvertex.so not installed in ${libdir#"$dest"}"
+fi
+if command -v readelf >/dev/null 2>&1; then
+  rpath=$(readelf -d "$libdir/libvertex.so" | awk '/\((RPATH|RUNPATH)\)/ { print }')
+  case $rpath in
+    *"$build"*) fail "installed libvertex.so keeps an RPATH into the build tree: $rpath" ;;
+    *) ok "installed libvertex.so has no RPATH into the build tree" ;;
+  esac
+fi
+
+# --- 3. private dependencies -------------------------------------------------
+if [ -z "$other_libs" ]; then
+  ok "pkg-config --libs vertex is -L<libdir> -lvertex only"
+else
+  fail "pkg-config --libs vertex leaks link flags besides -lvertex:$other_libs"
+fi
+case " $static_libs " in
+  *" -lcholmod "*) ok "pkg-config --static --libs vertex has -lcholmod (Libs.private)" ;;
+  *) fail "pkg-config --static --libs vertex lacks -lcholmod" ;;
+esac
+case " $static_libs " in
+  *" -lgsl "*) ok "pkg-config --static --libs vertex has -lgsl (Requires.private: gsl)" ;;
+  *) fail "pkg-config --static --libs vertex lacks -lgsl" ;;
+esac
+case " $cflags " in
+  *suitesparse* | *cholmod* | *VX_BUILDING_LIBRARY*)
+    fail "pkg-config --cflags vertex exposes library internals: $cflags" ;;
+  *) ok "pkg-config --cflags vertex exposes no CHOLMOD path or build-only define" ;;
+esac
+
+# --- 5. README example = hello.c --------------------------------------------
+if [ -f "$root/README.md" ]; then
+  awk '/^```c[ \t]*$/ { on = 1; next } on && /^```/ { exit } on { print }' "$root/README.md" > "$tmp/readme.c"
+  if cmp -s "$tmp/readme.c" "$srcdir/hello.c"; then
+    ok "README.md's C example is tests/infra/downstream/hello.c verbatim"
+  else
+    diff -u "$srcdir/hello.c" "$tmp/readme.c" | sed 's/^/       /' || true
+    fail "README.md's first \`\`\`c block differs from tests/infra/downstream/hello.c (diff above)"
+  fi
+else
+  fail "$root/README.md does not exist"
+fi
+
+# --- 4. build and run outside the tree ----------------------------------------
+extra=()
+if [ "$sanitize" != none ] && [ -n "$sanitize" ]; then
+  # the sanitizer runtime must be loaded first: build the programs with it too
+  extra=("-fsanitize=$sanitize" -fno-omit-frame-pointer)
+fi
+want_version=$(awk '/#define VX_VERSION_(MAJOR|MINOR|PATCH) / { v[$2] = $3 }
+  END { print v["VX_VERSION_MAJOR"] "." v["VX_VERSION_MINOR"] "." v["VX_VERSION_PATCH"] }' \
+  "$incdir/vertex/version.h")
+
+cp "$srcdir/hello.c" "$srcdir/hello.cpp" "$work/"
+
+# run_program NAME: run $work/NAME against the installed library and check
+# its output; the output is left in $work/NAME.out
+run_program() {
+  local name=$1 out=$work/$1.out resolved
+  if command -v ldd >/dev/null 2>&1; then
+    resolved=$(LD_LIBRARY_PATH=$libdir ldd "$work/$name" | awk '$1 ~ /^libvertex\.so/ { print $3 }')
+    case $resolved in
+      "$libdir"/libvertex.so*) ok "$name loads the installed ${resolved#"$dest"}" ;;
+      *) fail "$name resolves libvertex to '$resolved', not into $libdir" ;;
+    esac
+  fi
+  local rc=0
+  (cd "$work" && LD_LIBRARY_PATH=$libdir "./$name") > "$out" 2> "$work/$name.err" || rc=$?
+  sed 's/^/       | /' "$out" "$work/$name.err"
+  if [ "$rc" -ne 0 ]; then
+    fail "$name exited with status $rc (max force not below 1e-8, or an error above)"
+    return
+  fi
+  ok "$name ran: max force below 1e-8"
+  if grep -qx "libvertex $want_version" "$out"; then
+    ok "$name: vx_version() is $want_version, as in the installed vertex/version.h"
+  else
+    fail "$name: vx_version() line is '$(head -n 1 "$out")', installed headers say $want_version"
+  fi
+  if awk '$1 == "energy" && $2 + 0 > 0 && $2 + 0 < 1e300 { found = 1 } END { exit !found }' "$out"; then
+    ok "$name: energy is a finite positive number"
+  else
+    fail "$name: no finite positive 'energy' line in its output"
+  fi
+  if awk '$1 == "max_force" && $2 + 0 >= 0 && $2 + 0 < 1e-8 { found = 1 } END { exit !found }' "$out"; then
+    ok "$name: printed max_force < 1e-8"
+  else
+    fail "$name: printed max_force missing or not below 1e-8"
+  fi
+}
+
+# shellcheck disable=SC2086  # pkg-config output is a list of words
+if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
+      -o hello_c hello.c $libs) > "$work/cc.log" 2>&1; then
+  ok "built hello.c: $cc -std=c99 -Wall -Wextra -pedantic -Werror ${extra[*]} \$(pkg-config --cflags --libs vertex)"
+  run_program hello_c
+else
+  cat "$work/cc.log"
+  fail "compiling hello.c against the installed libvertex failed (log above)"
+fi
+
+if [ -z "$cxx" ]; then
+  echo "SKIP C++ half: no C++ compiler (Debian: g++)"
+  finish 77
+fi
+# shellcheck disable=SC2086
+if (cd "$work" && $cxx -std=c++11 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
+      -o hello_cpp hello.cpp $libs) > "$work/cxx.log" 2>&1; then
+  ok "built hello.cpp: $cxx -std=c++11 -Wall -Wextra -pedantic -Werror ${extra[*]} \$(pkg-config --cflags --libs vertex)"
+  run_program hello_cpp
+else
+  cat "$work/cxx.log"
+  fail "compiling hello.cpp against the installed libvertex failed (log above)"
+fi
+
+if [ -s "$work/hello_c.out" ] && [ -s "$work/hello_cpp.out" ]; then
+  if cmp -s "$work/hello_c.out" "$work/hello_cpp.out"; then
+    ok "the C and C++ programs print identical results"
+  else
+    diff -u "$work/hello_c.out" "$work/hello_cpp.out" | sed 's/^/       /' || true
+    fail "the C and C++ programs print different results (diff above)"
+  fi
+fi
+
+finish
