@@ -9,7 +9,13 @@
  *
  * The tensions are i.i.d. N(0.12, noise^2); noise 0.03 (DeltaLambda/Lambda0
  * = 0.25) because at 0.06 some bonds of a large network collapse to zero
- * length without T1 transitions (see docs/solver.md). */
+ * length without T1 transitions (see docs/solver.md).
+ *
+ * With --protocol T the network is instead prepared by the quasistatic
+ * protocol (DeltaLambda = 0.06, T1s) for T tau: a disordered, relaxed
+ * network. Each method then solves the problem of one protocol step: the
+ * force balance after one exact OU update of all tensions (dt = 0.01),
+ * the workload of every step of a simulation. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,6 +60,30 @@ static vx_network *make(int n, double noise, unsigned long long seed)
   return net;
 }
 
+/* Disordered network: the protocol at DeltaLambda = 0.06 with T1s for
+ * `tau`, then one OU step of the tensions (dt = 0.01) left unrelaxed. */
+static vx_network *prepared(int n, double tau, unsigned long long seed)
+{
+  vx_network *net;
+  vx_protocol *p;
+  vx_protocol_options o;
+  size_t b;
+  double a = exp(-0.01), s;
+  if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) exit(1);
+  vx_protocol_options_init(&o);
+  o.seed = (unsigned long)seed;
+  if (vx_protocol_create(&p, net, &o) != VX_OK || vx_protocol_advance(p, tau) != VX_OK) {
+    fprintf(stderr, "protocol: %s\n", vx_last_error());
+    exit(1);
+  }
+  vx_protocol_destroy(p);
+  rng_state = seed + 1;
+  s = 0.06 * sqrt(1 - a * a);
+  for (b = 0; b < vx_network_bond_count(net); b++)
+    vx_network_set_tension(net, b, 0.12 + (vx_network_tension(net, b) - 0.12) * a + s * normal01());
+  return net;
+}
+
 static int run(vx_network *proto, vx_method m, vx_ordering ord, int reuse, double tol,
                vx_relax_stats *st)
 {
@@ -80,7 +110,7 @@ static int run(vx_network *proto, vx_method m, vx_ordering ord, int reuse, doubl
 int main(int argc, char **argv)
 {
   int sizes[8] = {30, 100}, nsizes = 2, i, k, repeat = 3;
-  double tol = 1e-10, noise = 0.03;
+  double tol = 1e-10, noise = 0.03, ptau = 0;
   unsigned long long seed = 42;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
@@ -94,17 +124,24 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--noise") && i + 1 < argc) noise = atof(argv[++i]);
     else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--protocol") && i + 1 < argc) ptau = atof(argv[++i]);
     else {
-      printf("usage: %s [--sizes 30,100] [--tol 1e-10] [--noise 0.03] [--seed S] [--repeat R]\n",
+      printf("usage: %s [--sizes 30,100] [--tol 1e-10] [--noise 0.03] [--seed S] [--repeat R] "
+             "[--protocol TAU]\n",
              argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
-  printf("# libvertex %s bench_relax: tol %g, tension noise %g, seed %llu\n", vx_version(), tol,
-         noise, seed);
+  if (ptau > 0)
+    printf("# libvertex %s bench_relax: tol %g, networks prepared by the protocol for %g tau "
+           "(DeltaLambda 0.06, T1s), then one OU step; seed %llu\n",
+           vx_version(), tol, ptau, seed);
+  else
+    printf("# libvertex %s bench_relax: tol %g, tension noise %g, seed %llu\n", vx_version(), tol,
+           noise, seed);
   for (k = 0; k < nsizes; k++) {
     int n = sizes[k];
-    vx_network *net = make(n, noise, seed);
+    vx_network *net = ptau > 0 ? prepared(n, ptau, seed) : make(n, noise, seed);
     vx_relax_stats st, best;
     double tmeth[5];
     static const vx_method meth[5] = {VX_METHOD_NEWTON, VX_METHOD_FIRE, VX_METHOD_FIRE2,

@@ -5,6 +5,8 @@ vx_public_headers = files(
   'vertex/network.h',
   'vertex/solver.h',
   'vertex/continuum.h',
+  'vertex/topology.h',
+  'vertex/protocol.h',
 )
 install_headers('vertex.h')
 install_headers(vx_public_headers, subdir: 'vertex')

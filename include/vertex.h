@@ -10,5 +10,7 @@
 #include "vertex/network.h"
 #include "vertex/solver.h"
 #include "vertex/continuum.h"
+#include "vertex/topology.h"
+#include "vertex/protocol.h"
 
 #endif

@@ -305,7 +305,8 @@ vx_status vx__network_parse(vx_reader *r, vx_network **out)
   net->nc = nc;
   if ((st = vx__read_keyword(r, "end")) != VX_OK) goto fail;
   if ((st = vx__check_unique(net->cid, nc, "cell")) != VX_OK) goto fail;
-  if ((st = vx__wrap_all(net)) != VX_OK) goto fail;
+  /* positions are kept exactly as written (no re-wrapping): a bitwise
+   * restart needs the same representation, not just the same geometry */
   if ((st = vx__network_check(net)) != VX_OK) {
     if (st != VX_ERR_NOMEM)
       st = vx__fail(VX_ERR_FORMAT, "invalid network: %s", vx_last_error());

@@ -10,6 +10,9 @@ vx_sources = files(
   'gslmin.c',
   'continuum.c',
   'continuum_fit.c',
+  'topology.c',
+  'protocol.c',
+  'checkpoint.c',
 )
 
 vx_c_args = ['-DVX_BUILDING_LIBRARY']

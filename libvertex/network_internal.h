@@ -42,6 +42,14 @@ struct vx_network {
   /* Incremented by every change of topology (vertices, bonds or cells), so
    * solvers know when their sparsity pattern and analysis are stale. */
   unsigned long topology_version;
+
+  /* Topology event log (topology.c): events in the order made, and the
+   * pending merges, 3 longs each (merged vertex id, ids of the two cells
+   * that lost their bond), that classify a later split as T1 or reverted. */
+  struct vx_event *events;
+  size_t n_events, cap_events;
+  long *merges;
+  size_t n_merges, cap_merges;
 };
 
 /* Start vertex of edge e (as traversed) and its unwrapped vector. */

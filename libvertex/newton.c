@@ -21,6 +21,7 @@
 #define VX_NEWTON_FIRE_BURST 500    /* FIRE steps in one fallback burst */
 #define VX_NEWTON_MAX_FALLBACKS 5   /* FIRE bursts or saddle escapes per relaxation */
 #define VX_NEWTON_INVERSE_ITER 30   /* inverse iterations for negative curvature */
+#define VX_NEWTON_FORCING_SAFETY 0.1 /* eta f_max reaches this fraction of the tolerance */
 #define VX_NEWTON_SADDLE_STEP 0.05  /* saddle escape: displacement / mean bond length */
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
@@ -378,7 +379,10 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       /* saddle check: H + sigma_min I must be positive definite */
       double lam;
       if (!s->opt.saddle_check || fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
-      if (s->opt.saddle_check == 1 && !indefinite && !st->fallbacks) break;
+      /* round-off acceptance says nothing about curvature: not a trigger */
+      if (s->opt.saddle_check == 1 && !indefinite &&
+          !(st->fallbacks & ~VX_FALLBACK_ROUNDOFF))
+        break;
       pd = vx__newton_factor(s, sigma_min, st, &r);
       if (pd < 0) return r;
       if (pd) break;
@@ -409,10 +413,12 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     vx__remove_mean(nv, s->gtmp);
     pd = 0;
     if (s->opt.lagged_factor && s->factor_ok && s->opt.max_pcg_iterations > 0) {
-      /* inexact Newton with forcing term eta = min(0.1, f_max) keeps the
-       * convergence quadratic (Dembo, Eisenstat & Steihaug 1982) */
-      pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma_min, fmin(0.1, fmx),
-                          s->opt.max_pcg_iterations, st, &r);
+      /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
+       * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
+       * be smaller than what brings the force below the tolerance, since
+       * the next force is ~ eta f_max */
+      double eta = fmin(0.1, fmax(fmx, VX_NEWTON_FORCING_SAFETY * ftol / fmx));
+      pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma_min, eta, s->opt.max_pcg_iterations, st, &r);
       if (pd < 0) return r;
       if (pd) tau = sigma_min;
     }
@@ -475,6 +481,13 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       continue;
     }
     ls_fail = 0;
+    if (s->opt.stop_bond_length > 0 &&
+        (st->short_bond = vx__short_bond(net, s->opt.stop_bond_length)) >= 0) {
+      st->iterations += it + 1;
+      return vx__fail(VX_ERR_NOT_CONVERGED,
+                      "Newton: bond %ld became shorter than stop_bond_length %g at iteration %d",
+                      st->short_bond, s->opt.stop_bond_length, it + 1);
+    }
     /* Levenberg-Marquardt update of the shift from the model quality
      * (step 5): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
     {

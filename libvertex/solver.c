@@ -60,6 +60,9 @@ static vx_status vx__validate_options(const vx_solver_options *o)
       !isfinite(o->fire_dt_max))
     return vx__fail(VX_ERR_INVALID_ARG, "need 0 < fire_dt = %g <= fire_dt_max = %g", o->fire_dt,
                     o->fire_dt_max);
+  if (!(o->stop_bond_length >= 0) || !isfinite(o->stop_bond_length))
+    return vx__fail(VX_ERR_INVALID_ARG, "stop_bond_length = %g must be finite and >= 0",
+                    o->stop_bond_length);
   if (o->max_pcg_iterations < 0)
     return vx__fail(VX_ERR_INVALID_ARG, "max_pcg_iterations = %d must be >= 0",
                     o->max_pcg_iterations);
@@ -162,6 +165,18 @@ unsigned long long vx__topology_hash(const vx_network *net)
   return h;
 }
 
+long vx__short_bond(const vx_network *net, double lmin)
+{
+  size_t b;
+  double l[2];
+  if (!(lmin > 0)) return -1;
+  for (b = 0; b < net->nb; b++) {
+    vx__bond_vector(net, (int)b, l);
+    if (l[0] * l[0] + l[1] * l[1] < lmin * lmin) return (long)b;
+  }
+  return -1;
+}
+
 double vx__min_cell_area(const vx_network *net, size_t *which)
 {
   double m = INFINITY;
@@ -222,6 +237,20 @@ static void vx__collapse_note(const vx_network *net)
            vx_last_error(), bmin, net->tension[bmin], lmin, mean);
 }
 
+static vx_status vx__relax_dispatch(vx_solver *s, vx_network *net, vx_relax_stats *st)
+{
+  switch (s->opt.method) {
+  case VX_METHOD_NEWTON: return vx__relax_newton(s, net, st);
+  case VX_METHOD_FIRE:
+  case VX_METHOD_FIRE2:
+    return vx__relax_fire(s, net, st, s->opt.method == VX_METHOD_FIRE2, s->opt.max_iterations,
+                          s->opt.force_tolerance);
+  case VX_METHOD_BFGS:
+  case VX_METHOD_CG: return vx__relax_gsl(s, net, st, s->opt.method == VX_METHOD_CG);
+  }
+  return vx__fail(VX_ERR_INVALID_ARG, "unknown method %d", (int)s->opt.method);
+}
+
 vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
 {
   vx_relax_stats st;
@@ -231,6 +260,7 @@ vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
   if (!s || !net) return vx__fail(VX_ERR_INVALID_ARG, "vx_solver_relax: NULL argument");
   memset(&st, 0, sizeof st);
   st.struct_size = sizeof st;
+  st.short_bond = -1;
   for (v = 0; v < net->nv; v++)
     if (!isfinite(net->pos[2 * v]) || !isfinite(net->pos[2 * v + 1]))
       return vx__fail(VX_ERR_NUMERIC, "vertex %zu (id %ld) has a non-finite position", v,
@@ -246,18 +276,16 @@ vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
                       net->cid[c], a);
   }
   if ((r = vx__solver_work(s, net->nv)) != VX_OK) return r;
-  switch (s->opt.method) {
-  case VX_METHOD_NEWTON: r = vx__relax_newton(s, net, &st); break;
-  case VX_METHOD_FIRE:
-  case VX_METHOD_FIRE2:
-    r = vx__relax_fire(s, net, &st, s->opt.method == VX_METHOD_FIRE2, s->opt.max_iterations,
-                       s->opt.force_tolerance);
-    break;
-  case VX_METHOD_BFGS:
-  case VX_METHOD_CG: r = vx__relax_gsl(s, net, &st, s->opt.method == VX_METHOD_CG); break;
-  default: r = vx__fail(VX_ERR_INVALID_ARG, "unknown method"); break;
+  {
+    /* the early stop on short bonds applies to bonds that become short in
+     * this relaxation; one already short on entry (that the topology step
+     * could not merge) must not stop every relaxation */
+    double keep = s->opt.stop_bond_length;
+    if (keep > 0 && vx__short_bond(net, keep) >= 0) s->opt.stop_bond_length = 0;
+    r = vx__relax_dispatch(s, net, &st);
+    s->opt.stop_bond_length = keep;
   }
-  if (r == VX_ERR_NOT_CONVERGED) vx__collapse_note(net);
+  if (r == VX_ERR_NOT_CONVERGED && st.short_bond < 0) vx__collapse_note(net);
   /* keep vertices wrapped (bond vectors unchanged) */
   if (r == VX_OK || r == VX_ERR_NOT_CONVERGED) {
     vx_status w = vx__wrap_all(net);

@@ -37,6 +37,9 @@ vx_status vx__solver_work(vx_solver *s, size_t nv);
  * the image shifts, which change when vertices are wrapped). */
 unsigned long long vx__topology_hash(const vx_network *net);
 
+/* Index of a bond shorter than lmin (-1 if none or lmin <= 0). */
+long vx__short_bond(const vx_network *net, double lmin);
+
 /* Minimum cell area, to reject steps that invert a cell. */
 double vx__min_cell_area(const vx_network *net, size_t *which);
 

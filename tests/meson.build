@@ -17,7 +17,9 @@ vx_unit_tests = {
   'energy': [['test_energy.c'], [vx_test_dep_internal], 120],
   'io': [['test_io.c'], [vx_test_dep], 120],
   'solver': [['test_solver.c'], [vx_test_dep], 300],
+  'protocol': [['test_protocol.c'], [vx_test_dep], 600],
   'continuum': [['test_continuum.c'], [vx_test_dep, gsl_dep], 300],
+  'topology': [['test_topology.c'], [vx_test_dep_internal], 600],
 }
 
 foreach name, spec : vx_unit_tests

@@ -67,6 +67,7 @@ typedef struct vx_solver_options {
   double fire_dt_max;     /**< FIRE/FIRE2 maximum time step. Default 10 fire_dt. */
   int lagged_factor;      /**< Newton: solve each Newton system by conjugate gradients preconditioned with the last Cholesky factor while that converges within max_pcg_iterations, refactoring only when it does not (1, default); 0 factors every iteration (plain Newton). The factor survives between vx_solver_relax() calls on the same topology. */
   int max_pcg_iterations; /**< Newton with lagged_factor: CG iterations before refactoring. Default 12. */
+  double stop_bond_length; /**< Stop early, with VX_ERR_NOT_CONVERGED and vx_relax_stats::short_bond set, when a bond becomes shorter than this [sqrt(A0)]: a bond collapsing to zero length has no minimum to converge to, and the protocol merges it by a T1 instead (it sets this to the T1 threshold). Default 0 (off). */
 } vx_solver_options;
 
 /**
@@ -87,6 +88,7 @@ typedef struct vx_relax_stats {
   double seconds_analysis; /**< Newton: time building the sparsity pattern and in cholmod_analyze (once per topology). */
   double seconds_factorize;/**< Newton: time in numeric factorization. */
   double seconds_solve;    /**< Newton: time in triangular solves and the conjugate-gradient iterations of lagged-factor steps. */
+  long short_bond;         /**< Index of a bond shorter than stop_bond_length that stopped the relaxation, else -1. */
 } vx_relax_stats;
 
 /** @brief Opaque solver handle. @since 0.1 */

@@ -1,0 +1,117 @@
+/* bench_protocol: speed of the quasistatic protocol.
+ *
+ * Runs an N x N network at DeltaLambda/Lambda0 = 0.5, dt = 0.01 with T1s
+ * (fixed box, then optionally simple shear) and prints simulated tau per
+ * wall second, the split of the step cost (tensions, box, solver, topology,
+ * observers), solver work per step (Newton iterations, factorizations,
+ * analyses, PCG iterations) and the event counts.
+ *
+ * Usage: bench_protocol [--n 30] [--tau 100] [--shear 0] [--seed 1]
+ *                       [--no-lagged] */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "vertex.h"
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct {
+  long steps, iterations, factorizations, analyses, pcg, substeps;
+} totals;
+
+static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const vx_observables *o)
+{
+  totals *t = ctx;
+  (void)net;
+  if (phase == VX_PHASE_RELAXED) {
+    t->iterations += o->solver.iterations;
+    t->factorizations += o->solver.factorizations;
+    t->analyses += o->solver.analyses;
+    t->pcg += o->solver.pcg_iterations;
+  } else if (phase == VX_PHASE_STEP_END) {
+    t->steps++;
+    t->substeps += o->substeps;
+  }
+  return VX_OK;
+}
+
+int main(int argc, char **argv)
+{
+  int n = 30, i, lagged = 1;
+  double tau = 100, shear = 0, t0, wall, tt, tb, ts, tp, to;
+  unsigned long seed = 1;
+  vx_network *net;
+  vx_protocol *p;
+  vx_protocol_options o;
+  vx_event_counts c;
+  totals tot;
+  vx_status st;
+  for (i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--n") && i + 1 < argc) n = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--tau") && i + 1 < argc) tau = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--shear") && i + 1 < argc) shear = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoul(argv[++i], NULL, 10);
+    else if (!strcmp(argv[i], "--no-lagged")) lagged = 0;
+    else {
+      printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged]\n", argv[0]);
+      return strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) {
+    fprintf(stderr, "%s\n", vx_last_error());
+    return 1;
+  }
+  vx_protocol_options_init(&o);
+  o.seed = seed;
+  o.solver.lagged_factor = lagged;
+  if (vx_protocol_create(&p, net, &o) != VX_OK) {
+    fprintf(stderr, "%s\n", vx_last_error());
+    return 1;
+  }
+  if (shear > 0) vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, shear);
+  memset(&tot, 0, sizeof tot);
+  vx_protocol_set_observer(p, count, &tot);
+  printf("# libvertex %s bench_protocol: %dx%d, DeltaLambda 0.06, dt %g, %g tau, shear %g, "
+         "seed %lu, lagged factor %d\n",
+         vx_version(), n, n, o.dt, tau, shear, seed, lagged);
+  t0 = now();
+  for (i = 0; i < (int)(tau + 0.5); i++) {
+    st = vx_protocol_advance(p, 1.0);
+    if (st != VX_OK) {
+      fprintf(stderr, "t = %g: %s\n", vx_protocol_time(p), vx_last_error());
+      return 1;
+    }
+    if ((i + 1) % 10 == 0)
+      fprintf(stderr, "\r  t = %.0f / %.0f, %.2f tau/s", vx_protocol_time(p), tau,
+              vx_protocol_time(p) / (now() - t0));
+  }
+  wall = now() - t0;
+  fprintf(stderr, "\n");
+  vx_protocol_counts(p, &c);
+  vx_protocol_timing(p, &tt, &tb, &ts, &tp, &to);
+  printf("simulated %.1f tau in %.2f s: %.2f tau per wall second (%.2f ms per step)\n",
+         vx_protocol_time(p), wall, vx_protocol_time(p) / wall, 1e3 * wall / (double)tot.steps);
+  printf("split: tensions %.1f%%, box %.1f%%, solver %.1f%%, topology %.1f%%, observers %.1f%%, "
+         "other %.1f%%\n",
+         100 * tt / wall, 100 * tb / wall, 100 * ts / wall, 100 * tp / wall, 100 * to / wall,
+         100 * (wall - tt - tb - ts - tp - to) / wall);
+  printf("per step: %.2f Newton iterations, %.3f factorizations, %.4f analyses, %.2f PCG "
+         "iterations, %.3f sub-steps\n",
+         (double)tot.iterations / (double)tot.steps, (double)tot.factorizations / (double)tot.steps,
+         (double)tot.analyses / (double)tot.steps, (double)tot.pcg / (double)tot.steps,
+         (double)tot.substeps / (double)tot.steps);
+  printf("events: %zu T1, %zu reverted, %zu extrusions, %zu divisions (%.3f T1 per cell per "
+         "tau)\n",
+         c.t1, c.t1_reverted, c.extrusions, c.divisions,
+         (double)c.t1 / (double)vx_network_cell_count(net) / vx_protocol_time(p));
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+  return 0;
+}

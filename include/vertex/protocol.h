@@ -1,0 +1,236 @@
+/**
+ * @file vertex/protocol.h
+ * @brief The quasistatic time loop: Ornstein-Uhlenbeck bond tensions, the
+ *        box protocol (fixed, pure shear, simple shear), force balance,
+ *        topology changes, observers and bitwise-restartable checkpoints.
+ *
+ * One step of length dt (physics.md section 5, paper Sec. II B-C, App. A):
+ * 1. every bond tension takes an exact OU step (paper Eq. 2);
+ * 2. the box takes its step and the vertices follow affinely;
+ * 3. force balance (the solver);
+ * 4. topology changes (T1 merges and splits, extrusions, divisions), each
+ *    followed by force balance, until nothing changes.
+ * A step whose affine map would invert a cell, or whose force balance
+ * fails, is split into sub-steps; the protocol never accepts an unbalanced
+ * state silently.
+ *
+ * A protocol borrows its network (which must outlive it) and owns one
+ * random number generator, seeded from the options: the same seed and
+ * build give bitwise identical trajectories, also across
+ * vx_protocol_save() / vx_protocol_load().
+ */
+#ifndef VERTEX_PROTOCOL_H
+#define VERTEX_PROTOCOL_H
+
+#include <stddef.h>
+#include "vertex/common.h"
+#include "vertex/network.h"
+#include "vertex/solver.h"
+#include "vertex/topology.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Opaque handle of a running protocol. @since 0.1 */
+typedef struct vx_protocol vx_protocol;
+
+/**
+ * @brief Protocol options; initialise with vx_protocol_options_init().
+ * @since 0.1
+ */
+typedef struct vx_protocol_options {
+  size_t struct_size;        /**< sizeof(vx_protocol_options), set by _init. */
+  double dt;                 /**< Time step [tau_Lambda]. Default 0.01 (Table I). */
+  double tau;                /**< OU correlation time tau_Lambda. Default 1. */
+  double delta_lambda;       /**< Stationary std of the tensions DeltaLambda [K A0^{3/2}]. Default 0.06 (Table I); 0 switches the noise off. */
+  double lambda0;            /**< Mean tension Lambda0 of the OU process; NaN (default) means the network's vx_mechanics.Lambda0. */
+  unsigned long seed;        /**< Seed of the protocol's generator (GSL mt19937). Default 1. */
+  int topology;              /**< Apply T1 transitions, extrusions and divisions (1, default) or freeze the topology (0). */
+  vx_topology_options topo;  /**< Topology thresholds (see vertex/topology.h); defaults from vx_topology_options_init(). */
+  vx_solver_options solver;  /**< Force balance; defaults from vx_solver_options_init(). */
+  int record_interval;       /**< The observer is called every this many steps. Default 1. */
+  int max_substep_depth;     /**< A failing step is halved up to this many times (2^depth sub-steps). Default 6. */
+  int max_topology_rounds;   /**< Topology/relaxation rounds per step before giving up. Default 20. */
+} vx_protocol_options;
+
+/**
+ * @brief Observables after a step.
+ * @since 0.1
+ */
+typedef struct vx_observables {
+  double time;          /**< Simulated time [tau_Lambda]. */
+  long step;            /**< Steps taken. */
+  double lx;            /**< Box Lx (h = [[lx, skew], [0, ly]]). */
+  double ly;            /**< Box Ly. */
+  double skew;          /**< Box skew s (Lees-Edwards offset, |s| <= Lx/2). */
+  double rho;           /**< Accumulated pure-shear strain rho (Lx = Lx0 e^rho). */
+  double gamma;         /**< Accumulated simple-shear strain (sum of ds/Ly, remaps not subtracted). */
+  double energy;        /**< Work function W [K A0^2]. */
+  vx_tensor stress;     /**< Virial stress [K A0]. */
+  vx_nematic shear_stress; /**< Its symmetric traceless part Sigma~. */
+  vx_event_counts counts;  /**< Cumulative topology events. */
+  vx_relax_stats solver;   /**< Statistics of the last force balance. */
+  int substeps;         /**< Sub-steps the last step needed (1 = none). */
+  int relaxations;      /**< Force balances in the last step (1 + topology rounds). */
+} vx_observables;
+
+/**
+ * @brief Phases at which observers are called within a step.
+ * @since 0.1
+ */
+typedef enum vx_phase {
+  VX_PHASE_START = 0,      /**< Once, before the first step (and after vx_protocol_load()). */
+  VX_PHASE_RELAXED = 1,    /**< Vertices and box moved at fixed topology (a continuous motion). */
+  VX_PHASE_TOPOLOGY = 2,   /**< The topology changed at fixed positions; the new events are the last entries of the network's event log. */
+  VX_PHASE_STEP_END = 3    /**< The step is complete (every record_interval steps). */
+} vx_phase;
+
+/**
+ * @brief An observer: called with the borrowed network at each phase. A
+ *        non-zero vx_status return aborts the step with that status.
+ * @since 0.1
+ */
+typedef vx_status (*vx_observer_fn)(void *ctx, const vx_network *net, vx_phase phase,
+                                    const vx_observables *obs);
+
+/**
+ * @brief Rate schedule: called at the start of every step with the time t
+ *        at the start of the step; sets the box mode and rate for it.
+ * @return VX_OK, or an error status that aborts the step.
+ * @since 0.1
+ */
+typedef vx_status (*vx_schedule_fn)(void *ctx, double t, vx_box_mode *mode, double *rate);
+
+/**
+ * @brief Fill @p opts with the documented defaults.
+ * @param[out] opts Options; NULL is ignored.
+ * @since 0.1
+ */
+VX_API void vx_protocol_options_init(vx_protocol_options *opts);
+
+/**
+ * @brief Create a protocol on a force-balanced network.
+ * @param[out] out  New protocol (owned by the caller); NULL on failure.
+ * @param[in]  net  Network, borrowed for the protocol's lifetime.
+ * @param[in]  opts Options (copied); NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL, dt <= 0, tau <= 0,
+ *         delta_lambda < 0, non-finite values, bad nested options);
+ *         VX_ERR_TOPOLOGY (the network fails vx_network_check());
+ *         VX_ERR_NOMEM.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_create(vx_protocol **out, vx_network *net,
+                                    const vx_protocol_options *opts);
+
+/** @brief Free a protocol (not its network); NULL is a no-op. @since 0.1 */
+VX_API void vx_protocol_destroy(vx_protocol *p);
+
+/**
+ * @brief Set the box mode and rate from the next step on.
+ * @param[in] p    Protocol.
+ * @param[in] mode VX_BOX_FIXED, VX_BOX_PURE_SHEAR (rate = V~xx) or
+ *                 VX_BOX_SIMPLE_SHEAR (rate = v0 = V~xy).
+ * @param[in] rate Shear rate [1/tau_Lambda], finite (ignored for FIXED).
+ * @return VX_OK; VX_ERR_INVALID_ARG.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_set_box(vx_protocol *p, vx_box_mode mode, double rate);
+
+/**
+ * @brief Install a rate schedule (replaces vx_protocol_set_box() values at
+ *        every step); NULL removes it.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL protocol).
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_set_schedule(vx_protocol *p, vx_schedule_fn fn, void *ctx);
+
+/**
+ * @brief Change the tension noise DeltaLambda from the next step on (the
+ *        paper sets it after the 50 tau preparation, App. A).
+ * @return VX_OK; VX_ERR_INVALID_ARG (negative or non-finite).
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_set_delta_lambda(vx_protocol *p, double delta_lambda);
+
+/**
+ * @brief Install the observer (NULL removes it). Observers are not saved
+ *        in checkpoints.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL protocol).
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_set_observer(vx_protocol *p, vx_observer_fn fn, void *ctx);
+
+/**
+ * @brief One time step (see the file comment).
+ * @return VX_OK; VX_ERR_NOT_CONVERGED (force balance failed even after
+ *         sub-stepping: the network is left at the last balanced state and
+ *         the time is not advanced); VX_ERR_NUMERIC; VX_ERR_NOMEM; an
+ *         observer's or schedule's error status.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_step(vx_protocol *p);
+
+/**
+ * @brief Steps until the time has advanced by @p duration (rounded to whole
+ *        steps).
+ * @return As vx_protocol_step(); VX_ERR_INVALID_ARG for a negative or
+ *         non-finite duration.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_advance(vx_protocol *p, double duration);
+
+/** @brief Simulated time [tau_Lambda]. @since 0.1 */
+VX_API double vx_protocol_time(const vx_protocol *p);
+
+/** @brief The borrowed network. @since 0.1 */
+VX_API vx_network *vx_protocol_network(const vx_protocol *p);
+
+/**
+ * @brief Cumulative topology event counts.
+ * @since 0.1
+ */
+VX_API void vx_protocol_counts(const vx_protocol *p, vx_event_counts *c);
+
+/**
+ * @brief Observables of the current state.
+ * @return VX_OK; VX_ERR_INVALID_ARG.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs);
+
+/**
+ * @brief Wall-time split of the steps so far [s]: tensions, box, solver,
+ *        topology, observers (any pointer may be NULL).
+ * @since 0.1
+ */
+VX_API void vx_protocol_timing(const vx_protocol *p, double *tensions, double *box,
+                               double *solver, double *topology, double *observers);
+
+/**
+ * @brief Save everything needed for a bitwise restart (network, tensions,
+ *        box, time, generator state, options, counters) atomically
+ *        (temporary file + rename: a crash during the save leaves the
+ *        previous checkpoint intact).
+ * @return VX_OK; VX_ERR_INVALID_ARG; VX_ERR_NUMERIC (non-finite state: not
+ *         written); VX_ERR_IO.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_save(const vx_protocol *p, const char *path);
+
+/**
+ * @brief Load a checkpoint: creates the network and the protocol.
+ * @param[out] out  The protocol (owned by the caller); NULL on failure.
+ * @param[out] net  Its network (owned by the caller; destroy after the
+ *                  protocol); NULL on failure.
+ * @param[in]  path Checkpoint file.
+ * @return VX_OK; VX_ERR_INVALID_ARG; VX_ERR_IO; VX_ERR_FORMAT (message
+ *         names line and problem); VX_ERR_VERSION; VX_ERR_NOMEM.
+ * @since 0.1
+ */
+VX_API vx_status vx_protocol_load(vx_protocol **out, vx_network **net, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
