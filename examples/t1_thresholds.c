@@ -5,16 +5,20 @@
  * run in a fixed box with T1s, extrusions and divisions, once for each T1
  * threshold l_T1 (l_new = 2 l_T1). After a warm-up the full T1 transitions
  * (VX_EVENT_T1 in the event log) are counted; the rate per cell and unit
- * time is printed with its standard error from block averages, with the
+ * time is printed with its standard error from block averages (at least
+ * the Poisson error of the count), with the
  * reverted T1s (merges split back the old way), the merges and the
- * extrusions, and every rate is compared with the one at the default
- * l_T1 = 0.01 in units of the combined standard error.
+ * extrusions. Each threshold runs with its own seed (seed + i), so the
+ * runs are independent; the rates are compared with their error-weighted
+ * mean (z per threshold, chi^2 and its p-value): "insensitive within the
+ * statistical error" means chi^2/dof ~ 1.
  *
  *   t1_thresholds [--scale quick|long] [--seed N] [--ratio R] [--size N]
  *                 [--warmup T] [--measure T]
  *
- * quick (default): 12x12 cells, 20 tau warm-up, 60 tau measured, a few
- * minutes on 2 cores; long: 20x20 cells, 50 tau warm-up, 200 tau.
+ * quick (default): 12x12 cells, 20 tau warm-up, 100 tau measured, about
+ * 4 minutes; long: 20x20 cells, 50 tau warm-up, 200 tau, about half an
+ * hour (one core).
  * Output: TSV on stdout (a '#' header with the parameters), progress on
  * stderr. The OU update and the relaxation loop live here because the
  * protocol module is not used: this measures the topology module alone. */
@@ -64,7 +68,44 @@ typedef struct {
   double seconds;
 } run_result;
 
-static int run(const run_params *rp, double l_t1, run_result *out)
+/* Upper tail Q(a, x) of the regularized incomplete gamma function, for the
+ * p-value of chi^2 with k dof: Q(k/2, chi^2/2) (series below a + 1,
+ * continued fraction above; 1e-12 relative accuracy). */
+static double gamma_q(double a, double x)
+{
+  double gln = lgamma(a), sum, del, ap, b, c, d, h;
+  int n;
+  if (x <= 0) return 1.0;
+  if (x < a + 1) {
+    ap = a;
+    sum = del = 1.0 / a;
+    for (n = 0; n < 1000 && fabs(del) > 1e-14 * fabs(sum); n++) {
+      ap += 1;
+      del *= x / ap;
+      sum += del;
+    }
+    return 1.0 - sum * exp(-x + a * log(x) - gln);
+  }
+  b = x + 1 - a;
+  c = 1e300;
+  d = 1.0 / b;
+  h = d;
+  for (n = 1; n < 1000; n++) {
+    double an = -n * (n - a);
+    b += 2;
+    d = an * d + b;
+    if (fabs(d) < 1e-300) d = 1e-300;
+    c = b + an / c;
+    if (fabs(c) < 1e-300) c = 1e-300;
+    d = 1.0 / d;
+    del = d * c;
+    h *= del;
+    if (fabs(del - 1) < 1e-14) break;
+  }
+  return exp(-x + a * log(x) - gln) * h;
+}
+
+static int run(const run_params *rp, double l_t1, unsigned long long seed, run_result *out)
 {
   const double lambda0 = 0.12, dlam = rp->ratio * lambda0, tau = 1.0;
   const double a = exp(-rp->dt / tau), b = dlam * sqrt(1.0 - a * a); /* exact OU step */
@@ -73,7 +114,7 @@ static int run(const run_params *rp, double l_t1, run_result *out)
   vx_solver_options so;
   vx_topology_options to;
   vx_event_counts cnt;
-  rng64 rng = {rp->seed};
+  rng64 rng = {seed};
   long nsteps = (long)floor((rp->warmup + rp->measure) / rp->dt + 0.5);
   long nwarm = (long)floor(rp->warmup / rp->dt + 0.5);
   long per_block = (long)floor(rp->block / rp->dt + 0.5), k;
@@ -87,6 +128,9 @@ static int run(const run_params *rp, double l_t1, run_result *out)
   memset(out, 0, sizeof *out);
   if (vx_network_create_hexagonal(&net, rp->n, rp->n, NULL) != VX_OK) goto fail;
   vx_solver_options_init(&so);
+  /* stop a relaxation as soon as a collapsing bond can be merged (as the
+   * protocol does) instead of following it down to round-off */
+  so.stop_bond_length = l_t1;
   if (vx_solver_create(&solver, &so) != VX_OK) goto fail;
   vx_topology_options_init(&to);
   to.l_t1 = l_t1;
@@ -147,6 +191,9 @@ static int run(const run_params *rp, double l_t1, run_result *out)
     var /= (blk - 1);
     out->rate = mean / (cells * rp->block);
     out->se = sqrt(var / blk) / (cells * rp->block);
+    /* never below the Poisson error of the count (few blocks can show
+     * almost no scatter by chance) */
+    out->se = fmax(out->se, sqrt(fmax(mean * blk, 1.0)) / (cells * T));
     out->rev_rate = (double)(cnt.t1_reverted - at_warm.t1_reverted) / (cells * T);
     out->merge_rate = (double)(cnt.merges - at_warm.merges) / (cells * T);
     out->ext_rate = (double)(cnt.extrusions - at_warm.extrusions) / (cells * T);
@@ -167,8 +214,9 @@ fail:
 int main(int argc, char **argv)
 {
   static const double thresholds[] = {0.005, 0.0075, 0.01, 0.015, 0.02};
-  const int nt = (int)(sizeof thresholds / sizeof thresholds[0]), iref = 2;
-  run_params rp = {12, 20.0, 60.0, 5.0, 0.01, 0.5, 1};
+  const int nt = (int)(sizeof thresholds / sizeof thresholds[0]);
+  run_params rp = {12, 20.0, 100.0, 5.0, 0.01, 0.5, 1};
+  double wsum = 0, wmean = 0, chi2 = 0;
   run_result res[5];
   int i;
   for (i = 1; i < argc; i++) {
@@ -210,19 +258,33 @@ int main(int argc, char **argv)
   printf("# network %dx%d, fixed box, DeltaLambda/Lambda0 = %g, Lambda0 = 0.12, dt = %g tau, "
          "warm-up %g tau, measured %g tau (blocks of %g tau), seed %llu\n",
          rp.n, rp.n, rp.ratio, rp.dt, rp.warmup, rp.measure, rp.block, rp.seed);
-  printf("# l_new = 2 l_T1, A_min = 0.02, constant cell number; rates per cell per tau; "
-         "z = (rate - rate(l_T1 = 0.01)) / combined standard error\n");
-  printf("# l_T1\tl_new\tT1_rate\tT1_rate_se\tz_vs_0.01\treverted_rate\tmerge_rate\t"
+  printf("# l_new = 2 l_T1, A_min = 0.02, constant cell number; threshold i runs with seed "
+         "%llu + i; rates per cell per tau; z = (rate - pooled rate) / standard error\n",
+         rp.seed);
+  printf("# l_T1\tl_new\tseed\tT1_rate\tT1_rate_se\tz_vs_pooled\treverted_rate\tmerge_rate\t"
          "extrusion_rate\tunbalanced_steps\tcpu_s\n");
   fflush(stdout);
   for (i = 0; i < nt; i++)
-    if (run(&rp, thresholds[i], &res[i])) return 1;
+    if (run(&rp, thresholds[i], rp.seed + (unsigned long long)i, &res[i])) return 1;
   for (i = 0; i < nt; i++) {
-    double z = (res[i].rate - res[iref].rate) /
-               sqrt(res[i].se * res[i].se + res[iref].se * res[iref].se);
-    printf("%.4f\t%.4f\t%.5f\t%.5f\t%+.2f\t%.5f\t%.5f\t%.6f\t%ld\t%.0f\n", thresholds[i],
-           2 * thresholds[i], res[i].rate, res[i].se, i == iref ? 0.0 : z, res[i].rev_rate,
-           res[i].merge_rate, res[i].ext_rate, res[i].failures, res[i].seconds);
+    double w = 1.0 / (res[i].se * res[i].se);
+    wsum += w;
+    wmean += w * res[i].rate;
   }
+  wmean /= wsum;
+  for (i = 0; i < nt; i++) {
+    double z = (res[i].rate - wmean) / res[i].se;
+    chi2 += z * z;
+    printf("%.4f\t%.4f\t%llu\t%.5f\t%.5f\t%+.2f\t%.5f\t%.5f\t%.6f\t%ld\t%.0f\n",
+           thresholds[i], 2 * thresholds[i], rp.seed + (unsigned long long)i, res[i].rate,
+           res[i].se, z, res[i].rev_rate, res[i].merge_rate, res[i].ext_rate, res[i].failures,
+           res[i].seconds);
+  }
+  printf("# pooled T1 rate %.5f +- %.5f per cell per tau; chi^2 = %.2f for %d dof "
+         "(p = %.2f): %s\n",
+         wmean, 1.0 / sqrt(wsum), chi2, nt - 1, gamma_q(0.5 * (nt - 1), 0.5 * chi2),
+         gamma_q(0.5 * (nt - 1), 0.5 * chi2) > 0.05
+             ? "the rates agree within their statistical errors"
+             : "the rates differ by more than their statistical errors");
   return 0;
 }

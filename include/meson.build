@@ -7,6 +7,7 @@ vx_public_headers = files(
   'vertex/continuum.h',
   'vertex/topology.h',
   'vertex/protocol.h',
+  'vertex/triangulation.h',
 )
 install_headers('vertex.h')
 install_headers(vx_public_headers, subdir: 'vertex')

@@ -12,5 +12,6 @@
 #include "vertex/continuum.h"
 #include "vertex/topology.h"
 #include "vertex/protocol.h"
+#include "vertex/triangulation.h"
 
 #endif

@@ -13,6 +13,7 @@ vx_sources = files(
   'topology.c',
   'protocol.c',
   'checkpoint.c',
+  'triangles.c',
 )
 
 vx_c_args = ['-DVX_BUILDING_LIBRARY']

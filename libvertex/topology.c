@@ -10,8 +10,7 @@
  * whole pass succeeded. So a rejected operation or a failure (out of
  * memory, bad random number) never leaves a half-changed network. */
 #include "energy.h"
-#include "network_internal.h"
-#include "vertex/topology.h"
+#include "topology_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -52,8 +51,6 @@ void vx_topology_options_init(vx_topology_options *opts)
   opts->delta_lambda = VX_TOPO_DELTA_LAMBDA;
 }
 
-/* Also used by the protocol to validate its embedded topology options. */
-vx_status vx__topology_options_validate(const vx_topology_options *o);
 vx_status vx__topology_options_validate(const vx_topology_options *o)
 {
   if (o->struct_size < sizeof(vx_topology_options))
@@ -332,21 +329,33 @@ static void vx__unit(const double l[2], double e[2])
 }
 
 /* Area-weighted centroid and area of an unwrapped polygon (triangles.md
- * section 2.1). */
+ * section 2.1), relative to its first vertex so that the shoelace sum of a
+ * tiny cell far from the origin does not cancel to zero. A cell without
+ * positive area gets the mean of its vertices as centroid. */
 static double vx__centroid(size_t n, const double *xy, double c[2])
 {
-  double a = 0, cx = 0, cy = 0;
+  double a = 0, cx = 0, cy = 0, x0 = xy[0], y0 = xy[1];
   size_t k;
   for (k = 0; k < n; k++) {
     size_t j = (k + 1 == n) ? 0 : k + 1;
-    double t = xy[2 * k] * xy[2 * j + 1] - xy[2 * j] * xy[2 * k + 1];
+    double xk = xy[2 * k] - x0, yk = xy[2 * k + 1] - y0;
+    double xj = xy[2 * j] - x0, yj = xy[2 * j + 1] - y0;
+    double t = xk * yj - xj * yk;
     a += t;
-    cx += (xy[2 * k] + xy[2 * j]) * t;
-    cy += (xy[2 * k + 1] + xy[2 * j + 1]) * t;
+    cx += (xk + xj) * t;
+    cy += (yk + yj) * t;
   }
   a *= 0.5;
-  c[0] = cx / (6.0 * a);
-  c[1] = cy / (6.0 * a);
+  if (a > 0) {
+    c[0] = x0 + cx / (6.0 * a);
+    c[1] = y0 + cy / (6.0 * a);
+  } else {
+    c[0] = c[1] = 0;
+    for (k = 0; k < n; k++) {
+      c[0] += xy[2 * k] / (double)n;
+      c[1] += xy[2 * k + 1] / (double)n;
+    }
+  }
   return a;
 }
 
@@ -885,7 +894,7 @@ static vx_status vx__try_split(vx_network **work, int v, const vx_topology_optio
   vx_status st;
   double tension, best_sep = 0;
   size_t i0, i2, best_i0 = 0, best_i2 = 0;
-  int best_bn = -1, best_vb = -1;
+  int best_vb = -1;
   *done = 0;
   if ((st = vx__tindex_build(w, &ix)) != VX_OK) return st;
   if (ix.deg[v] < 4) {
@@ -921,7 +930,6 @@ static vx_status vx__try_split(vx_network **work, int v, const vx_topology_optio
         best_sep = sep;
         best_i0 = i0;
         best_i2 = i2;
-        best_bn = bn;
         best_vb = vb;
       } else {
         vx_network_destroy(t);
@@ -947,7 +955,6 @@ static vx_status vx__try_split(vx_network **work, int v, const vx_topology_optio
     ev.position[1] = w->pos[2 * v + 1];
     ev.ring_size = r.d;
     for (k = 0; k < r.d; k++) ev.ring[k] = w->cid[r.cell[k]];
-    (void)best_bn;
     if ((st = vx__evbuf_push(log, &ev)) != VX_OK) {
       vx_network_destroy(best);
       return st;
@@ -990,7 +997,7 @@ static vx_status vx__op_extrude(vx_network *w, size_t c, double time, vx_event *
   int verts[VX_EVENT_RING_MAX], nbr[VX_EVENT_RING_MAX], bonds[VX_EVENT_RING_MAX];
   int ring[VX_EVENT_RING_MAX], outer[VX_EVENT_RING_MAX], img[2 * VX_EVENT_RING_MAX];
   int rest[VX_EVENT_RING_MAX], t;
-  double xy[2 * VX_EVENT_RING_MAX], P[2], area;
+  double xy[2 * VX_EVENT_RING_MAX], P[2];
   long cellid = w->cid[c], newid;
   if (n > VX_EVENT_RING_MAX)
     return vx__fail(VX_ERR_INVALID_ARG, "cell %zu has %zu sides, more than %d", c, n,
@@ -1046,11 +1053,9 @@ static vx_status vx__op_extrude(vx_network *w, size_t c, double time, vx_event *
       goto done;
     }
   }
-  area = vx__centroid(n, xy, P);
-  if (!(area > 0)) {
-    st = vx__fail(VX_ERR_TOPOLOGY, "cell %zu has area %g", c, area);
-    goto done;
-  }
+  /* a collapsed cell (area at round-off) is what extrusion is for: it
+   * merges at the mean of its vertices */
+  vx__centroid(n, xy, P);
   vx__event_init(ev, VX_EVENT_EXTRUSION, time);
   ev->cells_before[0] = cellid;
   ev->ring_size = nring;

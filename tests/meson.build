@@ -20,6 +20,7 @@ vx_unit_tests = {
   'protocol': [['test_protocol.c'], [vx_test_dep], 600],
   'continuum': [['test_continuum.c'], [vx_test_dep, gsl_dep], 300],
   'topology': [['test_topology.c'], [vx_test_dep_internal], 600],
+  'triangles': [['test_triangles.c'], [vx_test_dep_internal], 600],
 }
 
 foreach name, spec : vx_unit_tests

@@ -243,6 +243,7 @@ static void test_forced_t1_reverse(void)
   VXT_CHECK(ev.type == VX_EVENT_T1 && ev.time == 1.5 && ev.cells_before[0] == A &&
                 ev.cells_before[1] == B && ev.cells_after[0] == C && ev.cells_after[1] == D,
             "T1 event: A|B -> C|D (C on the left of m -> n)");
+  /* the ends sit at P +- 0.1 u: round-off of a few ulps of the positions */
   VXT_NEAR(vx_network_bond(net, b, NULL, NULL, NULL), 0.2, 1e-14, "new bond length");
   st = relax(net, 1e-12, &rs);
   VXT_STATUS(st, VX_OK, "the T1'd network relaxes");
@@ -784,6 +785,61 @@ static void test_division(void)
   vx_network_destroy(net);
 }
 
+/* Reduce cell c to a triangle by forced T1s on its bonds. */
+static void make_triangle(vx_network *net, size_t c)
+{
+  size_t p, tries;
+  for (tries = 0; tries < 6 && vx_network_cell_sides(net, c) > 3; tries++)
+    for (p = net->cell_start[c]; p < net->cell_start[c + 1]; p++)
+      if (vx_network_t1(net, (size_t)VX_EDGE_BOND(net->cell_edge[p]), 1, 0.2, 0) == VX_OK) break;
+}
+
+/* Regression: a triangle whose bond collapsed (area ~1e-16, far from the
+ * origin) must be extrudable. The centroid used to be computed from
+ * absolute coordinates, where the shoelace sum cancels to <= 0, and the
+ * extrusion was refused: force balance then failed for ever (seen in an
+ * 8x8 stress run). */
+static void test_collapsed_triangle(void)
+{
+  static const size_t cells[] = {33, 35, 29, 23, 27, 21, 34, 28};
+  size_t i, ok_extrude = 0, ok_pass = 0, n = sizeof cells / sizeof cells[0];
+  double amax = 0;
+  for (i = 0; i < n; i++) {
+    vx_network *net, *copy;
+    vx_topology_options o;
+    vx_event_counts cnt;
+    size_t c = cells[i], b, v;
+    double a;
+    int changed;
+    vx_network_create_hexagonal(&net, 6, 6, NULL);
+    make_triangle(net, c);
+    b = (size_t)VX_EDGE_BOND(net->cell_edge[net->cell_start[c]]);
+    vx_network_set_bond_length(net, b, 1e-15);
+    a = vx_network_cell_area(net, c);
+    if (vx_network_cell_sides(net, c) != 3 || !(a > 0) || vx_network_check(net) != VX_OK) {
+      vx_network_destroy(net);
+      continue;
+    }
+    amax = fmax(amax, a);
+    vx_network_clone(&copy, net);
+    if (vx_network_extrude(copy, c, 0, &v) == VX_OK && vx_network_check(copy) == VX_OK)
+      ok_extrude++;
+    vx_topology_options_init(&o);
+    o.constant_cell_number = 0;
+    o.delta_lambda = 0;
+    memset(&cnt, 0, sizeof cnt);
+    if (vx_topology_apply(net, &o, NULL, NULL, 0, &cnt, &changed) == VX_OK && cnt.extrusions == 1)
+      ok_pass++;
+    vx_network_destroy(net);
+    vx_network_destroy(copy);
+  }
+  VXT_CHECK(amax < 1e-14, "collapsed triangles (areas up to %.3g)", amax);
+  VXT_CHECK(ok_extrude == n && ok_pass == n,
+            "every collapsed triangle is extruded, by vx_network_extrude (%zu/%zu) and by a "
+            "pass (%zu/%zu)",
+            ok_extrude, n, ok_pass, n);
+}
+
 /* A cell made small (tiny A0, contractile bonds) and the thresholds that
  * catch it. */
 static vx_network *small_cell_network(size_t *cell)
@@ -852,7 +908,7 @@ static void test_constant_cell_number(void)
 /* Acceptance 4: random stress test                                        */
 
 typedef struct stress_result {
-  size_t steps, apply_fail, check_fail, relax_fail, count_fail;
+  size_t steps, apply_fail, check_fail, relax_fail, count_fail, max_rounds;
   vx_event_counts cnt;
   double seconds;
 } stress_result;
@@ -912,6 +968,7 @@ static vx_network *stress_run(int nx, int ny, const vx_tensor *F, long steps, do
     if (st != VX_OK || changed) {
       if (!res->relax_fail++) printf("  step %ld: no force balance: %s\n", k, vx_last_error());
     }
+    if ((size_t)round + 1 > res->max_rounds) res->max_rounds = (size_t)round + 1;
     if (net->nc != nc0) res->count_fail++;
     vx_network_clear_events(net);
     res->steps++;
@@ -932,29 +989,33 @@ static long stress_steps(void)
   return n > 0 ? n : 400;
 }
 
-static void stress_case(const char *what, const vx_tensor *F)
+static size_t stress_case(const char *what, const vx_tensor *F)
 {
   stress_result res;
   vx_network *net = stress_run(20, 20, F, stress_steps(), 0.99, 2024, &res);
   printf("  %s: %zu steps in %.1f s: %zu T1, %zu reverted, %zu merges, %zu splits, %zu "
-         "extrusions, %zu divisions\n",
+         "extrusions, %zu divisions; at most %zu relaxations in a step\n",
          what, res.steps, res.seconds, res.cnt.t1, res.cnt.t1_reverted, res.cnt.merges,
-         res.cnt.splits, res.cnt.extrusions, res.cnt.divisions);
+         res.cnt.splits, res.cnt.extrusions, res.cnt.divisions, res.max_rounds);
   VXT_CHECK(res.apply_fail == 0 && res.check_fail == 0,
             "%s: every pass succeeds and passes the invariant check", what);
   VXT_CHECK(res.relax_fail == 0, "%s: force balance converges every step (%zu failures)", what,
             res.relax_fail);
   VXT_CHECK(res.count_fail == 0, "%s: cell count constant every step", what);
-  VXT_CHECK(res.cnt.t1 > 0 && res.cnt.extrusions > 0 && res.cnt.divisions == res.cnt.extrusions,
-            "%s: T1s, extrusions and divisions happened", what);
+  VXT_CHECK(res.cnt.t1 > 0 && res.cnt.divisions == res.cnt.extrusions,
+            "%s: T1s happened, one division per extrusion", what);
   vx_network_destroy(net);
+  return res.cnt.extrusions;
 }
 
 static void test_stress(void)
 {
   vx_tensor F = {1, 0.3, 0, 1};
-  stress_case("20x20 fixed box", NULL);
-  stress_case("20x20 skewed box (s = 0.3 Ly)", &F);
+  size_t ext = stress_case("20x20 fixed box", NULL);
+  ext += stress_case("20x20 skewed box (s = 0.3 Ly)", &F);
+  /* the fixed box has few extrusions in 400 steps (1 in the reference
+   * build), so they are required over both runs */
+  VXT_CHECK(ext > 0, "extrusions (and divisions) happened: %zu", ext);
 }
 
 /* Same seed, same result, bitwise. */
@@ -972,6 +1033,63 @@ static void test_determinism(void)
 
 /* ---------------------------------------------------------------------- */
 /* Failure atomicity and the log API                                        */
+
+/* The fault-injection hook (vertex/fault.h) exists only in builds with
+ * -Dfault_injection=true; a weak reference is NULL otherwise. */
+#if defined(__GNUC__)
+void vx_fault_inject_alloc(long k) __attribute__((weak));
+#define VXT_HAVE_FAULT_HOOK 1
+#else
+#define VXT_HAVE_FAULT_HOOK 0
+#endif
+
+/* Every allocation of a pass that merges, splits, extrudes and divides is
+ * made to fail in turn: the pass must report VX_ERR_NOMEM and leave the
+ * network bitwise unchanged, until it succeeds. */
+static void test_fault_injection(void)
+{
+#if VXT_HAVE_FAULT_HOOK
+  vx_network *net, *t;
+  vx_topology_options o;
+  size_t c;
+  long k;
+  int bad = 0, failures = 0, ok = 0;
+  if (!vx_fault_inject_alloc) {
+    printf("  fault injection not built in (-Dfault_injection=false): skipped\n");
+    return;
+  }
+  net = small_cell_network(&c);
+  vx_network_set_bond_length(net, 3, 0.004);
+  vx_topology_options_init(&o);
+  o.a_min = vx_network_cell_area(net, c) + 0.01;
+  for (k = 0; k < 100000 && !ok; k++) {
+    vxt_rng r = {3};
+    vx_event_counts cnt;
+    int changed;
+    vx_status st;
+    memset(&cnt, 0, sizeof cnt);
+    vx_network_clone(&t, net);
+    vx_fault_inject_alloc(k);
+    st = vx_topology_apply(t, &o, uniform_cb, &r, 0, &cnt, &changed);
+    vx_fault_inject_alloc(-1);
+    if (st == VX_OK) {
+      ok = cnt.extrusions == 1 && cnt.divisions == 1 && cnt.merges >= 1;
+      if (!ok) bad++;
+    } else {
+      failures++;
+      if (st != VX_ERR_NOMEM || !identical(t, net) || changed || cnt.merges) bad++;
+    }
+    vx_network_destroy(t);
+  }
+  VXT_CHECK(ok && bad == 0,
+            "allocation failure %d times over: always VX_ERR_NOMEM with the network unchanged, "
+            "then success (%d bad)",
+            failures, bad);
+  vx_network_destroy(net);
+#else
+  printf("  no weak symbols with this compiler: fault injection test skipped\n");
+#endif
+}
 
 static double bad_uniform(void *ctx)
 {
@@ -1014,17 +1132,9 @@ static void test_atomicity(void)
   }
   /* a T1 that would make a 2-sided cell: reduce a hexagon to a triangle */
   {
-    size_t c = 14, p, done = 0, tries;
-    for (tries = 0; tries < 6 && vx_network_cell_sides(net, c) > 3; tries++) {
-      for (p = net->cell_start[c]; p < net->cell_start[c + 1]; p++) {
-        size_t b = (size_t)VX_EDGE_BOND(net->cell_edge[p]);
-        if (vx_network_t1(net, b, 1, 0.2, 0) == VX_OK) {
-          done++;
-          break;
-        }
-      }
-    }
-    VXT_CHECK(vx_network_cell_sides(net, c) == 3, "cell reduced to a triangle by %zu T1s", done);
+    size_t c = 14, p;
+    make_triangle(net, c);
+    VXT_CHECK(vx_network_cell_sides(net, c) == 3, "cell reduced to a triangle by forced T1s");
     vx_network_destroy(copy);
     vx_network_clone(&copy, net);
     p = net->cell_start[c];
@@ -1056,7 +1166,9 @@ int main(void)
   test_extrusion();
   test_division();
   test_constant_cell_number();
+  test_collapsed_triangle();
   test_atomicity();
+  test_fault_injection();
   test_determinism();
   test_stress();
   return vxt_finish("topology");
