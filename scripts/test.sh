@@ -19,35 +19,9 @@ root=$(pwd)
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
   libopenblas0-serial python3 binutils doxygen)
 
-# install_missing PACKAGE...: apt-get install those not installed yet
-install_missing() {
-  local missing=() p
-  if ! command -v dpkg-query >/dev/null 2>&1; then
-    echo "== no dpkg-query: not a Debian system, assuming these are present: $*"
-    return 0
-  fi
-  for p in "$@"; do
-    if ! dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q ' installed$'; then
-      missing+=("$p")
-    fi
-  done
-  if [ "${#missing[@]}" -eq 0 ]; then
-    echo "== all required Debian packages are installed"
-    return 0
-  fi
-  echo "== installing missing Debian packages: ${missing[*]}"
-  local sudo=()
-  if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null 2>&1; then
-      sudo=(sudo)
-    else
-      echo "error: packages missing (${missing[*]}) and not root (no sudo): install them and rerun" >&2
-      exit 1
-    fi
-  fi
-  "${sudo[@]}" apt-get update
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "${missing[@]}"
-}
+# install_missing PACKAGE...: shared with the other command
+# shellcheck source=scripts/install-missing.sh
+source scripts/install-missing.sh
 
 install_missing "${packages[@]}"
 
