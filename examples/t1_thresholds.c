@@ -17,8 +17,8 @@
  *                 [--warmup T] [--measure T]
  *
  * quick (default): 12x12 cells, 20 tau warm-up, 100 tau measured, about
- * 4 minutes; long: 20x20 cells, 50 tau warm-up, 200 tau, about half an
- * hour (one core).
+ * 3 minutes of CPU (measured); long: 20x20 cells, 50 tau warm-up, 200 tau,
+ * about 2 hours on one core (estimated from the first threshold).
  * Output: TSV on stdout (a '#' header with the parameters), progress on
  * stderr. The OU update and the relaxation loop live here because the
  * protocol module is not used: this measures the topology module alone. */

@@ -22,6 +22,8 @@
 #define VX_TRI_DEFAULT_SUBSTEPS 1
 #define VX_TRI_DEFAULT_FRAME_SUBSTEPS 100 /* triangles.md 7b: N >= 100 */
 #define VX_TRI_MAX_GAUSS_POINTS 4
+/* Per-triangle refinement of the Gauss scheme: strain per sub-interval and
+ * the cap (closure measured in docs/triangles.md) */
 #define VX_TRI_DEFAULT_FINE_STRAIN 0.05
 #define VX_TRI_DEFAULT_MAX_FINE 256
 
@@ -30,6 +32,16 @@
  * Taylor series: the first omitted term is below 1e-15 there, and the
  * closed forms lose no more than 1e-12 relative to cancellation above it. */
 #define VX_TRI_SERIES_Q 1e-2
+
+/* The mirror convention (docs/triangles.md, [L]): an inverted triangle (area < 0)
+ * has no decomposition S = e^s exp(q~) R(theta); the analyser gives it
+ * q~ = M q~(M S) M with M = diag(1, -1), the elongation of its mirror image
+ * mirrored back, and weights it by its signed area. With that, the
+ * per-triangle identity v~ = dq~/dt + j holds for it as well (conjugate
+ * the identity of the mirror triangle by M), A q~ -> 0 from both sides as
+ * A -> 0 (Q stays continuous when a triangle inverts), and the
+ * decomposition closes; the shear such triangles carry is reported
+ * (inverted_shear). */
 
 /* |B|/|A| below this gives q~ = (conformal rotation of (c, d)) / |A|^2:
  * atanh(x)/x = 1 + x^2/3 + ... differs from 1 by less than 1e-16 there. */
@@ -43,7 +55,7 @@
 
 typedef struct {
   double area;  /* signed area, = det S (unit-area reference) */
-  double q[2];  /* elongation q~ (xx, xy); 0 for area <= 0 */
+  double q[2];  /* elongation q~ (xx, xy); mirror convention for area < 0, 0 for 0 */
   double qn;    /* |q~| */
   double theta; /* orientation angle */
 } vx__shape_t;
@@ -53,7 +65,10 @@ typedef struct {
  * TissueMiner's component form (ShearFunctions.R::calcStateProps);
  * S = e^s exp(q~) R(theta) decomposed by the conformal split of
  * triangles.md 3.3: theta = atan2(b, a), |q~| = atanh(|B|/|A|),
- * 2 phi = theta + atan2(d, c). */
+ * 2 phi = theta + atan2(d, c). A clockwise (inverted) triangle has no such
+ * decomposition (pitfall 10.1); it gets the elongation of its mirror image
+ * mirrored back (the mirror convention above); a degenerate one (area 0)
+ * gets 0. */
 static void vx__shape(const double *e, int want_theta, vx__shape_t *out)
 {
   const double k = 0.37991784282579627; /* 1 / (2 3^{1/4}) */
@@ -62,11 +77,24 @@ static void vx__shape(const double *e, int want_theta, vx__shape_t *out)
   double syx = -k * (e[1] + e[3]), syy = k3 * (e[1] - e[3]);
   double a = 0.5 * (sxx + syy), b = 0.5 * (syx - sxy);
   double c = 0.5 * (sxx - syy), d = 0.5 * (sxy + syx);
-  double na2 = a * a + b * b, nb, na, f;
+  double na2, nb, na, f, ar, my = 1;
   out->area = 0.5 * (e[0] * e[3] - e[1] * e[2]);
   out->theta = 0;
   out->q[0] = out->q[1] = out->qn = 0;
-  if (!(out->area > 0)) return;
+  if (!(out->area != 0) || !isfinite(out->area)) return;
+  ar = out->area;
+  if (ar < 0) {
+    /* inverted: the elongation of the mirror image (y -> -y, which swaps
+     * the conformal and anti-conformal parts), mirrored back */
+    double t0 = a, t1 = b;
+    a = c;
+    b = -d;
+    c = t0;
+    d = -t1;
+    ar = -ar;
+    my = -1;
+  }
+  na2 = a * a + b * b;
   if (want_theta) out->theta = atan2(b, a);
   na = sqrt(na2);
   nb = sqrt(c * c + d * d);
@@ -76,12 +104,12 @@ static void vx__shape(const double *e, int want_theta, vx__shape_t *out)
   } else {
     /* |q~| = 1/2 ln[(|A|+|B|)/(|A|-|B|)] with |A|^2 - |B|^2 = det S = area
      * taken from the cross product, accurate for slivers (pitfall 10.2) */
-    out->qn = 0.5 * log((na + nb) * (na + nb) / out->area);
+    out->qn = 0.5 * log((na + nb) * (na + nb) / ar);
     f = out->qn / (na * nb);
   }
   /* (cos 2phi, sin 2phi) = (a c - b d, a d + b c) / (|A| |B|) */
   out->q[0] = f * (a * c - b * d);
-  out->q[1] = f * (a * d + b * c);
+  out->q[1] = my * f * (a * d + b * c);
 }
 
 /* c(q) = tanh(2q)/(2q) (triangles.md 4). */
@@ -478,10 +506,9 @@ static vx_status vx__geom_build(vx__geom *g, const vx__plan *p, const vx_network
 /* ------------------------------------------------------------------------
  * Patch averages and their rates */
 
-/* Area-weighted mean elongation Q = sum_{A>0} A q~ / sum A (triangles.md
- * 3.4). Inverted triangles keep their signed area in the denominator (the
- * tiling, Stokes, sum A = det h) and have no q~ (pitfall 10.1); A q~ -> 0
- * as A -> 0, so Q stays continuous when a triangle inverts. */
+/* Area-weighted mean elongation Q = sum A q~ / sum A (triangles.md 3.4),
+ * signed areas (the tiling, Stokes: sum A = det h), inverted triangles with
+ * the mirror convention (see the constants above). */
 static void vx__mean_q(size_t ntri, const double *e, double *W, double Q[2], size_t *ninv)
 {
   double w = 0, qx = 0, qy = 0;
@@ -490,12 +517,9 @@ static void vx__mean_q(size_t ntri, const double *e, double *W, double Q[2], siz
   for (t = 0; t < ntri; t++) {
     vx__shape(e + 4 * t, 0, &sh);
     w += sh.area;
-    if (sh.area > 0) {
-      qx += sh.area * sh.q[0];
-      qy += sh.area * sh.q[1];
-    } else {
-      inv++;
-    }
+    qx += sh.area * sh.q[0];
+    qy += sh.area * sh.q[1];
+    if (!(sh.area > 0)) inv++;
   }
   *W = w;
   Q[0] = w != 0 ? qx / w : 0;
@@ -534,7 +558,8 @@ typedef struct {
  * dq~/ds follows by the chain rule (1 - x^2 = area / alpha^2). */
 typedef struct {
   double area, av[2], ao, au; /* A, A v~, A omega, A u */
-  int good;                   /* area > 0: q~ defined */
+  int good;                   /* area != 0: q~ defined (mirror convention if < 0) */
+  int inverted;               /* area < 0 */
   double q[2], aj[2], ap[2];  /* q~, A j, A u q~ */
 } vx__teval;
 
@@ -542,6 +567,9 @@ static void vx__tri_eval(const double *e0, const double *de, double s, vx__teval
 {
   const double k = 0.37991784282579627, k3 = 0.6580370064762462; /* as vx__shape */
   double e[4], lxx, lxy, lyx, lyy;
+  double sxx, sxy, syx, syy, dxx, dxy, dyx, dyy, a, b, c, d, a1, b1, c1, d1, ar, my = 1;
+  double al2, be2, al, be, ial, ial2, iarea, x, inv1mx2, qn, G, H, F, F1, pa, pb, xx1;
+  double n1, n2, n1d, n2d, dq0, dq1;
   int i;
   for (i = 0; i < 4; i++) e[i] = e0[i] + s * de[i];
   lxx = 0.5 * (de[0] * e[3] - de[2] * e[1]);
@@ -553,64 +581,96 @@ static void vx__tri_eval(const double *e0, const double *de, double s, vx__teval
   o->av[0] = 0.5 * (lxx - lyy);
   o->av[1] = 0.5 * (lxy + lyx);
   o->area = 0.5 * (e[0] * e[3] - e[1] * e[2]);
-  o->good = o->area > 0;
+  o->good = o->area != 0 && isfinite(o->area);
+  o->inverted = o->area < 0;
   o->q[0] = o->q[1] = o->aj[0] = o->aj[1] = o->ap[0] = o->ap[1] = 0;
   if (!o->good) return;
-  {
-    /* S = E C^-1 and dS/ds = dE C^-1 (vx__shape), conformal split */
-    double sxx = -k * (e[0] + e[2]), sxy = k3 * (e[0] - e[2]);
-    double syx = -k * (e[1] + e[3]), syy = k3 * (e[1] - e[3]);
-    double dxx = -k * (de[0] + de[2]), dxy = k3 * (de[0] - de[2]);
-    double dyx = -k * (de[1] + de[3]), dyy = k3 * (de[1] - de[3]);
-    double a = 0.5 * (sxx + syy), b = 0.5 * (syx - sxy), c = 0.5 * (sxx - syy);
-    double d = 0.5 * (sxy + syx);
-    double a1 = 0.5 * (dxx + dyy), b1 = 0.5 * (dyx - dxy), c1 = 0.5 * (dxx - dyy);
-    double d1 = 0.5 * (dxy + dyx);
-    double al2 = a * a + b * b, be2 = c * c + d * d, al = sqrt(al2), be = sqrt(be2);
-    double ial = 1.0 / al, ial2 = ial * ial, iarea = 1.0 / o->area, x = be * ial;
-    double inv1mx2 = al2 * iarea, qn, G, H, F, F1, pa, pb, xx1;
-    double n1 = a * c - b * d, n2 = a * d + b * c;
-    double n1d = a1 * c + a * c1 - b1 * d - b * d1, n2d = a1 * d + a * d1 + b1 * c + b * c1;
-    double dq0, dq1;
-    if (x < VX_TRI_SERIES_Q) {
-      /* G(x) = atanh(x)/x and H(x) = G'(x)/x = (1/(1 - x^2) - G)/x^2 by
-       * their series (first omitted terms ~1e-16) */
-      double x2 = x * x;
-      G = 1.0 + x2 * (1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (1.0 / 7.0)));
-      H = 2.0 / 3.0 + x2 * (4.0 / 5.0 + x2 * (6.0 / 7.0 + x2 * (8.0 / 9.0)));
-    } else {
-      /* |q~| = atanh(x) = 1/2 ln[(alpha + beta)^2 / area] (vx__shape) */
-      double ix = al / be;
-      qn = 0.5 * log((al + be) * (al + be) * iarea);
-      G = qn * ix;
-      H = (inv1mx2 - G) * ix * ix;
-    }
-    pa = a * a1 + b * b1; /* alpha alpha' */
-    pb = c * c1 + d * d1; /* beta beta' */
-    xx1 = (pb * al2 - be2 * pa) * ial2 * ial2; /* x x' */
-    F = G * ial2;
-    F1 = (H * xx1 - 2.0 * G * pa * ial2) * ial2;
-    o->q[0] = F * n1;
-    o->q[1] = F * n2;
-    dq0 = F1 * n1 + F * n1d;
-    dq1 = F1 * n2 + F * n2d;
-    /* A j = A v~ - A dq~/ds (identity (iii): v~ = dq~/dt + j) */
-    o->aj[0] = o->av[0] - o->area * dq0;
-    o->aj[1] = o->av[1] - o->area * dq1;
-    o->ap[0] = o->au * o->q[0];
-    o->ap[1] = o->au * o->q[1];
+  /* S = E C^-1 and dS/ds = dE C^-1 (vx__shape), conformal split */
+  sxx = -k * (e[0] + e[2]);
+  sxy = k3 * (e[0] - e[2]);
+  syx = -k * (e[1] + e[3]);
+  syy = k3 * (e[1] - e[3]);
+  dxx = -k * (de[0] + de[2]);
+  dxy = k3 * (de[0] - de[2]);
+  dyx = -k * (de[1] + de[3]);
+  dyy = k3 * (de[1] - de[3]);
+  a = 0.5 * (sxx + syy);
+  b = 0.5 * (syx - sxy);
+  c = 0.5 * (sxx - syy);
+  d = 0.5 * (sxy + syx);
+  a1 = 0.5 * (dxx + dyy);
+  b1 = 0.5 * (dyx - dxy);
+  c1 = 0.5 * (dxx - dyy);
+  d1 = 0.5 * (dxy + dyx);
+  ar = o->area;
+  if (o->inverted) {
+    /* the mirror image (mirror convention): conformal and anti-conformal parts
+     * swap, (a, b, c, d) -> (c, -d, a, -b); the result is mirrored back */
+    double t0 = a, t1 = b;
+    a = c;
+    b = -d;
+    c = t0;
+    d = -t1;
+    t0 = a1;
+    t1 = b1;
+    a1 = c1;
+    b1 = -d1;
+    c1 = t0;
+    d1 = -t1;
+    ar = -ar;
+    my = -1;
   }
+  al2 = a * a + b * b;
+  be2 = c * c + d * d;
+  al = sqrt(al2);
+  be = sqrt(be2);
+  ial = 1.0 / al;
+  ial2 = ial * ial;
+  iarea = 1.0 / ar;
+  x = be * ial;
+  inv1mx2 = al2 * iarea; /* 1 / (1 - x^2), since alpha^2 - beta^2 = area */
+  n1 = a * c - b * d;
+  n2 = a * d + b * c;
+  n1d = a1 * c + a * c1 - b1 * d - b * d1;
+  n2d = a1 * d + a * d1 + b1 * c + b * c1;
+  if (x < VX_TRI_SERIES_Q) {
+    /* G(x) = atanh(x)/x and H(x) = G'(x)/x = (1/(1 - x^2) - G)/x^2 by
+     * their series (first omitted terms ~1e-16) */
+    double x2 = x * x;
+    G = 1.0 + x2 * (1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (1.0 / 7.0)));
+    H = 2.0 / 3.0 + x2 * (4.0 / 5.0 + x2 * (6.0 / 7.0 + x2 * (8.0 / 9.0)));
+  } else {
+    /* |q~| = atanh(x) = 1/2 ln[(alpha + beta)^2 / area] (vx__shape) */
+    double ix = al / be;
+    qn = 0.5 * log((al + be) * (al + be) * iarea);
+    G = qn * ix;
+    H = (inv1mx2 - G) * ix * ix;
+  }
+  pa = a * a1 + b * b1;                      /* alpha alpha' */
+  pb = c * c1 + d * d1;                      /* beta beta' */
+  xx1 = (pb * al2 - be2 * pa) * ial2 * ial2; /* x x' */
+  F = G * ial2;
+  F1 = (H * xx1 - 2.0 * G * pa * ial2) * ial2;
+  o->q[0] = F * n1;
+  o->q[1] = my * F * n2;
+  dq0 = F1 * n1 + F * n1d;
+  dq1 = my * (F1 * n2 + F * n2d);
+  /* A j = A v~ - A dq~/ds (identity (iii): v~ = dq~/dt + j) */
+  o->aj[0] = o->av[0] - o->area * dq0;
+  o->aj[1] = o->av[1] - o->area * dq1;
+  o->ap[0] = o->au * o->q[0];
+  o->ap[1] = o->au * o->q[1];
 }
 
 /* Integrals of the per-triangle terms, each divided by the patch area
- * W(s): j, u (q~ - Q), and V~ of the triangles without q~. */
+ * W(s): j, u (q~ - Q), and (diagnostic) V~ of the inverted triangles. */
 typedef struct {
   double j[2], p[2], vi[2];
 } vx__local;
 
 static void vx__local_add(vx__local *l, const vx__teval *t, double f)
 {
-  if (!t->good) {
+  if (!t->good || t->inverted) {
     l->vi[0] += f * t->av[0];
     l->vi[1] += f * t->av[1];
   }
@@ -663,11 +723,12 @@ static void vx__gauss(int n, double *x, double *w)
  * sub-intervals, as many as its strain over the interval needs
  * (fine_strain per sub-interval, at most max_fine), with Q(s) interpolated
  * linearly between the coarse nodes and the end points. The closure
- * residual V~ - dQ - J - crc - cagc = sum_n int [d(A_n q~_n)/ds -
- * A_n u_n Q] / W ds - dQ (J cancels) is a sum of per-triangle quadrature
- * errors, each controlled by that triangle's sub-intervals: the few
- * triangles that move a lot after a T1 are refined without refining the
- * rest. q0, q1: Q at s = 0 and 1. */
+ * residual V~ - dQ - J - crc - cagc = sum_n int A_n [v~_n - j_n + u_n (q~_n
+ * - Q)] / W ds - dQ (J cancels) has the integrand dQ/ds exactly (identity
+ * (iii) per triangle), so it is a sum of per-triangle quadrature errors,
+ * each controlled by that triangle's sub-intervals: the few triangles that
+ * move a lot after a T1 are refined without refining the rest.
+ * q0, q1: Q at s = 0 and 1. */
 static vx_status vx__integrate_gauss(vx__work *wk, int npts, int nsub, double fine_strain,
                                      int max_fine, size_t ntri, const double *e0,
                                      const double *e1, const double q0[2], const double q1[2],
@@ -869,29 +930,27 @@ static void vx__first_order_step(size_t ntri, const double *e0, const double *e1
     V[0] += 0.5 * (lxx - lyy);
     V[1] += 0.5 * (lxy + lyx);
     O += ao;
-    if (sb_sh.area > 0) {
-      Qb[0] += sb_sh.area * sb_sh.q[0];
-      Qb[1] += sb_sh.area * sb_sh.q[1];
-    }
+    /* Q with the mirror convention, as the state's Q */
+    Qb[0] += sb_sh.area * sb_sh.q[0];
+    Qb[1] += sb_sh.area * sb_sh.q[1];
+    Q[0] += sa_sh.area * sa_sh.q[0];
+    Q[1] += sa_sh.area * sa_sh.q[1];
     if (!(sa_sh.area > 0 && sb_sh.area > 0)) {
+      /* TissueMiner leaves triangles that are not positive at both ends
+       * out of the finite-step terms: their shear stays in the residual */
       Vi[0] += 0.5 * (lxx - lyy);
       Vi[1] += 0.5 * (lxy + lyx);
-    }
-    if (sa_sh.area > 0) {
-      Q[0] += sa_sh.area * sa_sh.q[0];
-      Q[1] += sa_sh.area * sa_sh.q[1];
-      if (sb_sh.area > 0) {
-        double du = log(sb_sh.area / sa_sh.area), dpsi = ao / sa_sh.area, c, dphi, k;
-        double pa = atan2(sa_sh.q[1], sa_sh.q[0]), pb = atan2(sb_sh.q[1], sb_sh.q[0]);
-        dphi = 0.5 * vx__wrap(pb - pa);
-        c = vx__c(sa_sh.qn);
-        k = c * dpsi + (1.0 - c) * dphi;
-        U += sa_sh.area * du;
-        P[0] += sa_sh.area * du * sa_sh.q[0];
-        P[1] += sa_sh.area * du * sa_sh.q[1];
-        J[0] += sa_sh.area * 2.0 * k * sa_sh.q[1];
-        J[1] -= sa_sh.area * 2.0 * k * sa_sh.q[0];
-      }
+    } else {
+      double du = log(sb_sh.area / sa_sh.area), dpsi = ao / sa_sh.area, c, dphi, k;
+      double pa = atan2(sa_sh.q[1], sa_sh.q[0]), pb = atan2(sb_sh.q[1], sb_sh.q[0]);
+      dphi = 0.5 * vx__wrap(pb - pa);
+      c = vx__c(sa_sh.qn);
+      k = c * dpsi + (1.0 - c) * dphi;
+      U += sa_sh.area * du;
+      P[0] += sa_sh.area * du * sa_sh.q[0];
+      P[1] += sa_sh.area * du * sa_sh.q[1];
+      J[0] += sa_sh.area * 2.0 * k * sa_sh.q[1];
+      J[1] -= sa_sh.area * 2.0 * k * sa_sh.q[0];
     }
   }
   if (W == 0 || Wb == 0) return;
@@ -1319,6 +1378,7 @@ vx_status vx_triangle_shape(const double corners[6], double *area, vx_nematic *q
   e[2] = corners[4] - corners[0];
   e[3] = corners[5] - corners[1];
   vx__shape(e, 1, &sh);
+  if (!(sh.area > 0)) sh.q[0] = sh.q[1] = sh.theta = 0; /* no decomposition */
   if (area) *area = sh.area;
   if (q) {
     q->xx = sh.q[0];
@@ -1467,7 +1527,12 @@ static vx_status vx__hook(void *ctx, const vx_network *net, vx_phase phase,
 
 vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a)
 {
+  int i;
   if (!p || !a) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_attach: NULL argument");
+  for (i = 0; i < p->nhooks; i++)
+    if (p->hooks[i].fn == vx__hook && p->hooks[i].ctx == a)
+      return vx__fail(VX_ERR_INVALID_ARG,
+                      "vx_protocol_attach: this analyser is already attached to the protocol");
   if (a->fed == VX_FED_FRAMES)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_attach: this analyser is fed with frames (vx_analyser_feed_frame)");

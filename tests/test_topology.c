@@ -582,6 +582,24 @@ static void auto_t1_crossing(const vx_network *net0, size_t b, const char *what)
   vx_network_destroy(net);
 }
 
+/* Translate the whole network so that the midpoint of bond b sits at the
+ * box corner: after wrapping, a slanted bond crosses both boundaries. */
+static void straddle_corner(vx_network *net, size_t b)
+{
+  double *xy = malloc(2 * net->nv * sizeof(double)), l[2], mx, my;
+  size_t v;
+  vx__bond_vector(net, (int)b, l);
+  mx = net->pos[2 * net->bond_v[2 * b]] + 0.5 * l[0];
+  my = net->pos[2 * net->bond_v[2 * b] + 1] + 0.5 * l[1];
+  vx_network_get_positions(net, xy);
+  for (v = 0; v < net->nv; v++) {
+    xy[2 * v] -= mx;
+    xy[2 * v + 1] -= my;
+  }
+  vx_network_set_positions(net, xy);
+  free(xy);
+}
+
 static void periodic_cases(vx_network *net, const char *box)
 {
   static const int dirs[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}};
@@ -597,6 +615,27 @@ static void periodic_cases(vx_network *net, const char *box)
     auto_t1_crossing(net, b, what);
   }
   VXT_CHECK(found >= 4, "%s box: bonds crossing in +x, -x, +y, -y tested (%d kinds)", box, found);
+  {
+    /* a bond across the corner, shift (+-1, +-1), stored both ways */
+    size_t b, bs = (size_t)-1;
+    int pass;
+    for (b = 0; b < net->nb && bs == (size_t)-1; b++) {
+      double l[2];
+      vx__bond_vector(net, (int)b, l);
+      if (fabs(l[0]) > 0.2 * fabs(l[1]) && fabs(l[1]) > 0.2 * fabs(l[0])) bs = b;
+    }
+    straddle_corner(net, bs);
+    for (pass = 0; pass < 2; pass++) {
+      int kx = net->bond_k[2 * bs], ky = net->bond_k[2 * bs + 1];
+      VXT_CHECK(kx != 0 && ky != 0, "%s box: bond %zu crosses the corner, shift (%d, %d)", box, bs,
+                kx, ky);
+      snprintf(what, sizeof what, "%s box, bond %zu across the corner, shift (%d, %d)", box, bs,
+               kx, ky);
+      t1_round_trip(net, bs, what);
+      auto_t1_crossing(net, bs, what);
+      flip_bond(net, bs);
+    }
+  }
 }
 
 static void test_periodic(void)
@@ -616,6 +655,43 @@ static void test_periodic(void)
   VXT_CHECK(net->h[2] != 0, "h_yx = %g != 0", net->h[2]);
   periodic_cases(net, "general");
   vx_network_destroy(net);
+  {
+    /* the automatic full T1 (merge, then the split into the new pairing)
+     * on vertical bonds crossing the y boundary either way: in a box
+     * stretched along x their T1 separates more than the old way */
+    vx_tensor S = {1.6, 0, 0, 1 / 1.6};
+    int dir;
+    vx_network_create_hexagonal(&net, 6, 6, NULL);
+    vx_network_deform(net, &S);
+    VXT_STATUS(relax(net, 1e-12, &rs), VX_OK, "stretched network relaxes");
+    size_t bv = (size_t)-1, b, v;
+    for (b = 0; b < net->nb && bv == (size_t)-1; b++) {
+      double l[2];
+      vx__bond_vector(net, (int)b, l);
+      if (fabs(l[1]) > 3 * fabs(l[0])) bv = b;
+    }
+    {
+      /* translate everything so that this vertical bond straddles y = 0:
+       * after wrapping it crosses the boundary (shift (0, +-1)) */
+      double *xy = malloc(2 * net->nv * sizeof(double)), l[2];
+      double ymid = net->pos[2 * net->bond_v[2 * bv] + 1];
+      vx__bond_vector(net, (int)bv, l);
+      ymid += 0.5 * l[1];
+      vx_network_get_positions(net, xy);
+      for (v = 0; v < net->nv; v++) xy[2 * v + 1] -= ymid;
+      vx_network_set_positions(net, xy);
+      free(xy);
+    }
+    for (dir = 1; dir >= -1; dir -= 2) {
+      char what[96];
+      if (net->bond_k[2 * bv + 1] != dir) flip_bond(net, bv);
+      b = net->bond_k[2 * bv] == 0 && net->bond_k[2 * bv + 1] == dir ? bv : (size_t)-1;
+      snprintf(what, sizeof what, "stretched box, bond %zu crossing with shift (0, %d)", b, dir);
+      VXT_CHECK(b != (size_t)-1 && split_case(net, b, what) == VX_EVENT_T1,
+                "%s: the automatic T1 across the boundary is a full T1", what);
+    }
+    vx_network_destroy(net);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -978,10 +1054,10 @@ static vx_network *stress_run(int nx, int ny, const vx_tensor *F, long steps, do
   return net;
 }
 
-/* Steps per stress run: 400 in CI (about a minute for both boxes; the
- * solver's recovery from collapsing bonds dominates the cost), the
- * issue's 10^4 with VX_TOPOLOGY_STRESS_STEPS=10000 (docs/topology.md
- * gives the measured result). */
+/* Steps per stress run: 400 in CI (15-40 s for both boxes, a few minutes
+ * under ASan; the solver dominates the cost), the issue's 10^4 with
+ * VX_TOPOLOGY_STRESS_STEPS=10000 (about 25 minutes; docs/topology.md gives
+ * the measured result). */
 static long stress_steps(void)
 {
   const char *e = getenv("VX_TOPOLOGY_STRESS_STEPS");

@@ -909,19 +909,15 @@ static void test_frames_t1(void)
       VXT_NEAR(b.total.xy, rs.box_sxy, 1e-9, "frames: V~xy = box shear");
       /* same Q in the end: the frame path ends on the same network */
       VXT_NEAR(b.mean_elongation.xx, a.mean_elongation.xx, 1e-14, "frames: same final Q");
-      /* closure: the residual is the quadrature error plus the shear of
-       * triangles of the old triangulation that the T1s of an interval
-       * invert at the new positions (they have no elongation); the former
-       * is small (1e-4 allows the log singularity of d(A q~)/ds where a
-       * triangle passes through zero area inside an interval), the latter
-       * is reported (inverted_shear) */
-      {
-        vx_nematic q = {b.residual.xx - b.inverted_shear.xx, b.residual.xy - b.inverted_shear.xy};
-        printf("#   frames closure: |residual| %.2e, |inverted shear| %.2e, |difference| %.2e\n",
-               nrm(b.residual), nrm(b.inverted_shear), nrm(q));
-        VXT_CHECK(nrm(q) < 1e-4, "frames: closure up to the inverted triangles' shear: %.2e",
-                  nrm(q));
-      }
+      /* closure: the residual is the quadrature error only (1e-4 of V~
+       * allows the log singularity of d(A q~)/ds where a triangle passes
+       * through zero area inside an interval); the T1s of an interval invert
+       * some triangles of the old triangulation at the new positions, which
+       * take part with the mirror convention (their shear is reported) */
+      printf("#   frames closure: |residual| %.2e, |inverted shear| %.2e\n", nrm(b.residual),
+             nrm(b.inverted_shear));
+      VXT_CHECK(nrm(b.residual) < 1e-4 * (nrm(b.total) + nrm(b.elongation) + nrm(b.t1)),
+                "frames: closure residual %.2e", nrm(b.residual));
       /* rotated frames: every nematic rotated by 2 alpha (rounding of the
        * rotated positions only) */
 #define ROT_CHECK(field)                                                                       \
@@ -1111,6 +1107,7 @@ static void test_rollback(void)
   VXT_STATUS(vx_protocol_create(&p, net, NULL), VX_OK, "protocol");
   a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
   VXT_STATUS(vx_protocol_attach(p, a), VX_OK, "attach");
+  VXT_STATUS(vx_protocol_attach(p, a), VX_ERR_INVALID_ARG, "attach twice");
   fn = p->hooks[p->nhooks - 1].fn;
   ctx = p->hooks[p->nhooks - 1].ctx;
   memset(&ob, 0, sizeof ob);
@@ -1230,6 +1227,71 @@ static void test_errors(void)
   vx_network_destroy(net);
 }
 
+/* ---------------------------------------------------------------------- */
+/* 11. Cost of the attachment (acceptance 7): the same 30x30 protocol run
+ *     (same prepared state and seed) with and without both analysers.
+ *     Printed, never failed: a test does not fail because the machine is
+ *     slow or loaded (process CPU time, to be less sensitive to load).     */
+
+static double cpu_seconds(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void test_cost(void)
+{
+  vx_network *net, *na, *nb;
+  vx_protocol *p, *pa, *pb;
+  vx_protocol_options o;
+  vx_analyser *an[2];
+  double t0, ca, cb, obs;
+  int k;
+  vx_network_create_hexagonal(&net, 30, 30, NULL);
+  vx_protocol_options_init(&o);
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "cost: protocol");
+  /* 2 tau at DeltaLambda / Lambda0 = 0.5 disorder the lattice: T1s */
+  VXT_STATUS(vx_protocol_advance(p, 2.0), VX_OK, "cost: preparation");
+  vx_protocol_destroy(p);
+  vx_network_clone(&na, net);
+  vx_network_clone(&nb, net);
+  o.seed = 2;
+  vx_protocol_create(&pa, na, &o);
+  vx_protocol_create(&pb, nb, &o);
+  vx_protocol_set_box(pa, VX_BOX_PURE_SHEAR, 0.2);
+  vx_protocol_set_box(pb, VX_BOX_PURE_SHEAR, 0.2);
+  for (k = 0; k < 2; k++) {
+    an[k] = make(kinds[k], nb, VX_INTEGRATION_GAUSS, 1);
+    vx_protocol_attach(pb, an[k]);
+  }
+  t0 = cpu_seconds();
+  VXT_STATUS(vx_protocol_advance(pa, 1.0), VX_OK, "cost: run without analysers");
+  ca = cpu_seconds() - t0;
+  t0 = cpu_seconds();
+  VXT_STATUS(vx_protocol_advance(pb, 1.0), VX_OK, "cost: run with both analysers");
+  cb = cpu_seconds() - t0;
+  vx_protocol_timing(pb, NULL, NULL, NULL, NULL, &obs);
+  {
+    vx_event_counts c;
+    vx_protocol_counts(pb, &c);
+    /* the ratio in one run: the protocol's observer timer (both
+     * analysers and the observables the protocol computes for every
+     * notification) against the rest of the same run */
+    printf("# cost: 30x30, 1 tau (100 steps, %zu T1): with both analysers %.2f s CPU, of which "
+           "observers %.2f s = %.1f%% of the rest; the same run without analysers %.2f s CPU\n",
+           c.t1, cb, obs, 100 * obs / (cb - obs), ca);
+  }
+  VXT_CHECK(!memcmp(na->pos, nb->pos, 2 * na->nv * sizeof(double)),
+            "cost: observers do not change the trajectory (bitwise)");
+  vx_protocol_destroy(pa);
+  vx_protocol_destroy(pb);
+  for (k = 0; k < 2; k++) vx_analyser_destroy(an[k]);
+  vx_network_destroy(net);
+  vx_network_destroy(na);
+  vx_network_destroy(nb);
+}
+
 int main(void)
 {
   test_single_triangle();
@@ -1245,5 +1307,6 @@ int main(void)
   test_rollback();
   test_errors();
   test_closure();
+  test_cost();
   return vxt_finish("triangles");
 }

@@ -21,14 +21,16 @@
  *   (F_a - F_b).(R_a - R_b)/|R_a - R_b| is applied. If none qualifies, the
  *   vertex stays and is tested again by the next call (after the caller's
  *   next relaxation).
- * - A split of a vertex made by a merge is a **full T1** (logged as
+ * - A split of a 4-fold vertex made by merging two 3-fold vertices is a
+ *   **full T1** (logged as
  *   ::VX_EVENT_T1) when the new bond separates cells other than the two
  *   that lost their bond in the merge, and a **reverted T1**
  *   (::VX_EVENT_T1_REVERTED, counted separately, not a T1) when it restores
  *   them.
  * - **Extrusion**: a cell with area below @c a_min is removed and its
  *   vertices merge into one vertex (degree = its number of neighbours) at
- *   its centroid, resolved afterwards by the split rule.
+ *   its area-weighted centroid (the mean of its vertices if it has
+ *   collapsed to zero area), resolved afterwards by the split rule.
  * - **Division**: a cell is cut by a new bond through its centroid at an
  *   angle to the x axis; both daughters keep the mother's K, A0 and Gamma.
  *   In the constant-cell-number ensemble every extrusion is followed by the

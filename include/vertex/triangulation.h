@@ -21,7 +21,8 @@
  * root of the ratio of principal stretches with respect to the equilateral
  * reference triangle of unit area) and orientation angle theta. The mean
  * elongation of the network is the area-weighted mean
- * Q = sum_n A_n q~_n / sum_n A_n.
+ * Q = sum_n A_n q~_n / sum_n A_n (signed areas; a rare inverted triangle
+ * counts with the elongation of its mirror image, docs/triangles.md).
  *
  * The analyser accumulates, from its creation on, the cumulative
  * (time-integrated) contributions to the patch shear of the whole box:
@@ -150,7 +151,7 @@ typedef struct vx_shear_decomposition {
   double mean_area;                /**< Mean triangle area of the current state [A0] (box area / triangle count). */
   double rotation;                 /**< Cumulative area-weighted mean rotation angle [rad], ccw positive. */
   vx_nematic residual;             /**< total - (elongation + t1 + division + extrusion + correlation). */
-  vx_nematic inverted_shear;       /**< The part of total carried by triangles with non-positive area, which have no elongation (triangles.md pitfall 10.1); it is contained in residual. */
+  vx_nematic inverted_shear;       /**< The part of total carried by inverted triangles (negative area; triangles.md pitfall 10.1). ::VX_INTEGRATION_GAUSS gives them the elongation of their mirror image (docs/triangles.md), so they take part in every term and this is a diagnostic only; ::VX_INTEGRATION_FIRST_ORDER leaves them out of the finite-step terms (as TissueMiner does), so it is part of residual. */
 } vx_shear_decomposition;
 
 /**
@@ -165,7 +166,7 @@ typedef struct vx_analyser_stats {
   size_t mixed_updates;       /**< Protocol topology notifications whose new log entries held several classes (attributed to the first class in the order extrusion, division, T1). */
   size_t rollbacks;           /**< Protocol steps retried after a failure: the analyser went back to its state at the start of the step. */
   size_t rebases;             /**< Protocol starts on a network whose topology differs from the analyser's state: re-based without accumulating. */
-  size_t inverted;            /**< Triangles with non-positive area in the current state (no elongation defined; their shear counts in total and, unmatched, in residual). */
+  size_t inverted;            /**< Triangles with non-positive area in the current state (see vx_shear_decomposition::inverted_shear). */
   size_t max_inverted;        /**< Largest value of @c inverted seen in any fed state. */
   size_t triangles;           /**< Triangles of the current state. */
 } vx_analyser_stats;
@@ -177,8 +178,8 @@ typedef struct vx_analyser_stats {
 typedef struct vx_triangle {
   double corners[6];  /**< x0, y0, x1, y1, x2, y2 [sqrt(A0)], counter-clockwise; corner 0 in the box's primary cell or near it, corners 1 and 2 unwrapped from it. */
   double area;        /**< Signed area A [A0] (positive for a counter-clockwise triangle). */
-  vx_nematic q;       /**< Elongation q~; (0, 0) if area <= 0. */
-  double theta;       /**< Orientation angle theta [rad] in (-pi, pi] (triangles.md 3.3; -5 pi / 6 for an equilateral triangle with a side along +x); 0 if area <= 0. */
+  vx_nematic q;       /**< Elongation q~. For area < 0 (an inverted triangle) the analyser's convention: the elongation of the mirror image y -> -y, mirrored back (docs/triangles.md); (0, 0) for area 0. */
+  double theta;       /**< Orientation angle theta [rad] in (-pi, pi] (triangles.md 3.3; -5 pi / 6 for an equilateral triangle with a side along +x); for area < 0 that of the mirror image, 0 for area 0. */
   long owner;         /**< Dual: id of the network vertex the triangle belongs to; subcellular: id of its cell. */
   long corner_id[3];  /**< Dual: id of the cell whose centroid is corner k (-1 for the centre of a fanned high-order vertex); subcellular: -1 for corner 0 (the cell centroid), the vertex ids for corners 1 and 2. */
 } vx_triangle;
@@ -305,8 +306,9 @@ VX_API vx_status vx_analyser_feed_frame(vx_analyser *a, const vx_network *net, d
  * @param[in,out] p Protocol.
  * @param[in]     a Analyser, borrowed: it must outlive the protocol's use
  *                  of it (destroy the protocol first, or stop stepping).
- * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, too many observers
- *         attached).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, the analyser is
+ *         already attached to @p p or is fed with frames, too many
+ *         observers attached).
  * @since 0.1
  */
 VX_API vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a);
