@@ -560,6 +560,29 @@ static void vx__get_model_params(const vx_continuum_model *m, const vx_continuum
     memcpy(&x[j], (const char *)m + vx__continuum_params[params[j]].offset, sizeof(double));
 }
 
+/* Fit the parameters `params` (p of them) of `model` with the residual
+ * function `resid` on n data points: set up the problem, run the trust
+ * region from the model's current values, write the result back on
+ * success. Shared by the model-based fit entry points. */
+static vx_status vx__fit_model(vx_continuum_fit_result *result, vx_continuum_model *model,
+                               const vx_continuum_param *params, size_t n, size_t p,
+                               vx__resid_fn resid, void *ctx, const vx_continuum_fit_options *o,
+                               int all_sigma, const char *fn)
+{
+  double x[VX_FIT_MAX_PARAMS];
+  vx__fit F;
+  vx_status st = vx__fit_alloc(&F, n, p, fn);
+  if (st == VX_OK) {
+    F.fn = resid;
+    F.ctx = ctx;
+    vx__get_model_params(model, params, p, x);
+    st = vx__fit_run(result, &F, x, params, o, all_sigma, fn);
+    if (st == VX_OK) vx__set_model_params(model, params, p, x);
+  }
+  vx__fit_release(&F);
+  return st;
+}
+
 static vx_status vx__check_counts(size_t n, size_t p, const char *fn)
 {
   if (n <= p)
@@ -661,9 +684,7 @@ vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_
   static const char fn[] = "vx_continuum_fit_series";
   vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
-  double x[VX_FIT_MAX_PARAMS];
   vx__series_ctx ctx;
-  vx__fit F;
   size_t p, n = 0, max_count = 0, s;
   int all_sigma = 1, has_stress = 0;
   unsigned long allowed, mask;
@@ -720,16 +741,8 @@ vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_
   ctx.series = series;
   ctx.n_series = n_series;
   ctx.q = (vx_nematic *)vx__malloc_array(max_count, sizeof(vx_nematic));
-  st = vx__fit_alloc(&F, n, p, fn);
-  if (st == VX_OK && !ctx.q) st = vx__fail(VX_ERR_NOMEM, "%s: cannot allocate %zu samples", fn, max_count);
-  if (st == VX_OK) {
-    F.fn = vx__series_resid;
-    F.ctx = &ctx;
-    vx__get_model_params(model, params, p, x);
-    st = vx__fit_run(result, &F, x, params, &o, all_sigma, fn);
-    if (st == VX_OK) vx__set_model_params(model, params, p, x);
-  }
-  vx__fit_release(&F);
+  if (!ctx.q) st = vx__fail(VX_ERR_NOMEM, "%s: cannot allocate %zu samples", fn, max_count);
+  else st = vx__fit_model(result, model, params, n, p, vx__series_resid, &ctx, &o, all_sigma, fn);
   vx__free(ctx.q);
   return st;
 }
@@ -773,9 +786,7 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
   static const char fn[] = "vx_continuum_fit_steady";
   vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
-  double x[VX_FIT_MAX_PARAMS];
   vx__steady_ctx ctx;
-  vx__fit F;
   size_t p, n = 0;
   int all_sigma = 1;
   unsigned long mask;
@@ -832,16 +843,7 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
   ctx.params = params;
   ctx.p = p;
   ctx.d = data;
-  st = vx__fit_alloc(&F, n, p, fn);
-  if (st == VX_OK) {
-    F.fn = vx__steady_resid;
-    F.ctx = &ctx;
-    vx__get_model_params(model, params, p, x);
-    st = vx__fit_run(result, &F, x, params, &o, all_sigma, fn);
-    if (st == VX_OK) vx__set_model_params(model, params, p, x);
-  }
-  vx__fit_release(&F);
-  return st;
+  return vx__fit_model(result, model, params, n, p, vx__steady_resid, &ctx, &o, all_sigma, fn);
 }
 
 /* ---- reduced anisotropic steady state (Fig. 7, Table III) ----------- */
@@ -971,9 +973,7 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
   static const char fn[] = "vx_continuum_fit_stress";
   vx_continuum_fit_options o;
   vx_continuum_param params[VX_FIT_MAX_PARAMS];
-  double x[VX_FIT_MAX_PARAMS];
   vx__stress_ctx ctx;
-  vx__fit F;
   size_t p, n = 0, i;
   int all_sigma = 1;
   unsigned long mask;
@@ -1019,14 +1019,5 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
   ctx.params = params;
   ctx.p = p;
   ctx.d = data;
-  st = vx__fit_alloc(&F, n, p, fn);
-  if (st == VX_OK) {
-    F.fn = vx__stress_resid;
-    F.ctx = &ctx;
-    vx__get_model_params(model, params, p, x);
-    st = vx__fit_run(result, &F, x, params, &o, all_sigma, fn);
-    if (st == VX_OK) vx__set_model_params(model, params, p, x);
-  }
-  vx__fit_release(&F);
-  return st;
+  return vx__fit_model(result, model, params, n, p, vx__stress_resid, &ctx, &o, all_sigma, fn);
 }
