@@ -29,14 +29,18 @@ endif
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language: 'c')
 
 inc = include_directories('include')
+# Optional MPI for the figure ensembles (-Dmpi=enabled; Debian libopenmpi-dev).
+mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
+
 subdir('include')
 subdir('libvertex')
 subdir('pkgconfig')
 
-if get_option('tests')
-  subdir('tests')
-endif
+fig_built = []
 if get_option('examples')
   subdir('examples')
+endif
+if get_option('tests')
+  subdir('tests')
 endif
 subdir('docs')
