@@ -24,6 +24,7 @@ static double now(void)
 
 typedef struct {
   long steps, iterations, factorizations, analyses, pcg, substeps;
+  double s_total, s_assembly, s_analysis, s_factorize, s_solve;
 } totals;
 
 static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const vx_observables *o)
@@ -35,6 +36,11 @@ static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const v
     t->factorizations += o->solver.factorizations;
     t->analyses += o->solver.analyses;
     t->pcg += o->solver.pcg_iterations;
+    t->s_total += o->solver.seconds;
+    t->s_assembly += o->solver.seconds_assembly;
+    t->s_analysis += o->solver.seconds_analysis;
+    t->s_factorize += o->solver.seconds_factorize;
+    t->s_solve += o->solver.seconds_solve;
   } else if (phase == VX_PHASE_STEP_END) {
     t->steps++;
     t->substeps += o->substeps;
@@ -107,6 +113,12 @@ int main(int argc, char **argv)
          (double)tot.iterations / (double)tot.steps, (double)tot.factorizations / (double)tot.steps,
          (double)tot.analyses / (double)tot.steps, (double)tot.pcg / (double)tot.steps,
          (double)tot.substeps / (double)tot.steps);
+  printf("solver split (share of solver time %.2f s): assembly %.1f%%, analysis %.1f%%, "
+         "factorization %.1f%%, solves and PCG %.1f%%, other %.1f%%\n",
+         tot.s_total, 100 * tot.s_assembly / tot.s_total, 100 * tot.s_analysis / tot.s_total,
+         100 * tot.s_factorize / tot.s_total, 100 * tot.s_solve / tot.s_total,
+         100 * (tot.s_total - tot.s_assembly - tot.s_analysis - tot.s_factorize - tot.s_solve) /
+           tot.s_total);
   printf("events: %zu T1, %zu reverted, %zu extrusions, %zu divisions (%.3f T1 per cell per "
          "tau)\n",
          c.t1, c.t1_reverted, c.extrusions, c.divisions,

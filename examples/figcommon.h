@@ -49,7 +49,9 @@ typedef struct {
  *  program's own options. `summary` is the one-line description printed by
  *  --help. Returns 0 to run, 1 when --help was handled (exit 0), -1 on a
  *  bad argument (message printed, exit 1). Initialises MPI when built with
- *  it (fig_finish finalises). */
+ *  it (fig_finish finalises; when fig_parse returns nonzero MPI is already
+ *  finalised and fig_finish does nothing more). Under MPI with more than
+ *  one rank the default of --threads is 1 (one rank per core). */
 int fig_parse(fig_args *a, int argc, char **argv, const char *name, const char *summary,
               const int realizations[3], const fig_option *extra, int n_extra);
 
@@ -134,9 +136,21 @@ void fig_task_progress(fig_task *task, double t, double total);
  *  OUT/runs/TAG-IIII.ckpt. Tasks run in args.threads threads, and with MPI
  *  task i runs on rank i % size; on return every rank holds all results in
  *  `results` (n_tasks * n_result, row-major by task), bitwise the same as a
- *  serial run. Returns 0 when every task succeeded. */
+ *  serial run. Returns 0 when every task succeeded.
+ *  Job arrays without MPI: with the environment variable FIG_SHARD=k/K
+ *  the process computes only the tasks i with i % K == k and loads the
+ *  others from OUT/runs; when some of those are not finished yet it exits
+ *  with status 0 after its own tasks (it never returns incomplete results),
+ *  so the next run, or the last shard to finish, carries on from there
+ *  (docs/figures.md). */
 int fig_run_ensemble(const fig_args *a, const char *tag, int n_tasks, int n_result,
                      fig_task_fn fn, void *ctx, double *results);
+
+/** 1 if fig_run_ensemble(a, tag, n_tasks, n_result, ...) would find every
+ *  task of this rank finished on disk (and --fresh is not set), else 0.
+ *  For work shared by all tasks of a sweep (a preparation run) that can
+ *  be skipped when nothing is left to compute. Prints nothing. */
+int fig_ensemble_finished(const fig_args *a, const char *tag, int n_tasks, int n_result);
 
 /* ------------------------------------------------------------ helpers --- */
 
@@ -146,8 +160,16 @@ void fig_mean_se(const double *x, int n, int stride, double *mean, double *se);
 
 /** Run gnuplot on examples/plots/SCRIPT.gp with `-e "dir='OUT'"` (the
  *  script reads its TSVs from dir and writes dir/PNG). When gnuplot is not
- *  installed print a note and return 0; return -1 if gnuplot failed. */
+ *  installed print a note and return 0; return -1 if gnuplot failed.
+ *  The scripts are looked up in the source tree's examples/plots (compiled
+ *  in) or in $FIG_PLOTS_DIR when set. Does nothing on MPI ranks other
+ *  than the root. */
 int fig_plot(const fig_args *a, const char *script);
+
+/** OUT/FILE into buf (size bytes), creating OUT and the directories of
+ *  FILE's path (e.g. "runs/x.ckpt" creates OUT/runs). Returns 0, or -1
+ *  with a message on stderr naming the directory and the errno text. */
+int fig_out_path(const fig_args *a, const char *file, char *buf, size_t size);
 
 /** Wall-clock seconds (monotonic). */
 double fig_now(void);

@@ -10,7 +10,9 @@
 #include <string.h>
 
 #define VX_CHECKPOINT_MAGIC "libvertex-checkpoint"
-#define VX_CHECKPOINT_FORMAT 1
+/* format 2 adds the "dynamics" line; format 1 files (without it) load with
+ * the quasistatic defaults */
+#define VX_CHECKPOINT_FORMAT 2
 #define VX_RNG_NAME "mt19937"
 
 static void vx__topology_options_print(FILE *f, const vx_topology_options *t)
@@ -63,6 +65,7 @@ static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
   fprintf(f, "solver %d %a %d %d %d %d %a %a %d %d\n", (int)so->method, so->force_tolerance,
           so->max_iterations, (int)so->ordering, so->reuse_ordering, so->saddle_check,
           so->fire_dt, so->fire_dt_max, so->lagged_factor, so->max_pcg_iterations);
+  fprintf(f, "dynamics %d %a %a\n", (int)o->dynamics, o->friction, o->integrator_dt);
   fprintf(f, "counts %zu %zu %zu %zu %zu %zu\n", p->counts.t1, p->counts.t1_reverted,
           p->counts.extrusions, p->counts.divisions, p->counts.merges, p->counts.splits);
   fprintf(f, "rng %s %zu ", VX_RNG_NAME, n);
@@ -125,8 +128,8 @@ static int vx__hexval(char c)
 }
 
 /* Parse the protocol section into p (fields) and o (options). */
-static vx_status vx__checkpoint_parse(vx_reader *r, vx_protocol *p, vx_protocol_options *o,
-                                      unsigned char **rng_state, size_t *rng_n,
+static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
+                                      vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
                                       double **fvals, size_t *fn, double *ftau, long **merges,
                                       size_t *nm)
 {
@@ -183,6 +186,15 @@ static vx_status vx__checkpoint_parse(vx_reader *r, vx_protocol *p, vx_protocol_
     return st;
   so->method = (vx_method)method;
   so->ordering = (vx_ordering)ordering;
+  if (version >= 2) {
+    int dyn;
+    if ((st = vx__read_keyword(r, "dynamics")) != VX_OK ||
+        (st = vx__read_int(r, "dynamics", 0, 1, &dyn)) != VX_OK ||
+        (st = vx__read_double(r, "friction", &o->friction)) != VX_OK ||
+        (st = vx__read_double(r, "integrator dt", &o->integrator_dt)) != VX_OK)
+      return st;
+    o->dynamics = (vx_dynamics)dyn;
+  }
   if ((st = vx__read_keyword(r, "counts")) != VX_OK ||
       (st = vx__read_size(r, "T1 count", (size_t)LONG_MAX, &p->counts.t1)) != VX_OK ||
       (st = vx__read_size(r, "reverted T1 count", (size_t)LONG_MAX, &p->counts.t1_reverted)) !=
@@ -258,12 +270,12 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
     goto done;
   }
   if ((st = vx__read_long(&r, "format version", 0, LONG_MAX, &ver)) != VX_OK) goto done;
-  if (ver != VX_CHECKPOINT_FORMAT) {
+  if (ver < 1 || ver > VX_CHECKPOINT_FORMAT) {
     st = vx__fail(VX_ERR_VERSION, "%s: checkpoint format %ld is not supported (this is %d)", path,
                   ver, VX_CHECKPOINT_FORMAT);
     goto done;
   }
-  if ((st = vx__checkpoint_parse(&r, &tmp, &o, &rng_state, &rng_n, &fvals, &fn, &ftau, &merges,
+  if ((st = vx__checkpoint_parse(&r, ver, &tmp, &o, &rng_state, &rng_n, &fvals, &fn, &ftau, &merges,
                                   &nm)) != VX_OK)
     goto done;
   if ((st = vx__network_parse(&r, &net)) != VX_OK) goto done;

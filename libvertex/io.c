@@ -108,7 +108,7 @@ vx_status vx__read_long(vx_reader *r, const char *what, long lo, long hi, long *
 
 vx_status vx__read_size(vx_reader *r, const char *what, size_t hi, size_t *x)
 {
-  long v;
+  long v = 0; /* set on success; initialised for -O3's flow analysis */
   vx_status st = vx__read_long(r, what, 0, hi > (size_t)LONG_MAX ? LONG_MAX : (long)hi, &v);
   if (st == VX_OK) *x = (size_t)v;
   return st;
@@ -172,8 +172,10 @@ static vx_status vx__check_unique(const long *ids, size_t n, const char *what)
   size_t i;
   vx_status st = VX_OK;
   if (!c) return vx__fail(VX_ERR_NOMEM, "out of memory checking %s ids", what);
-  memcpy(c, ids, n * sizeof(long));
-  qsort(c, n, sizeof(long), vx__cmp_long);
+  if (n) { /* ids is NULL for an empty network: memcpy/qsort need non-NULL */
+    memcpy(c, ids, n * sizeof(long));
+    qsort(c, n, sizeof(long), vx__cmp_long);
+  }
   for (i = 1; i < n; i++)
     if (c[i] == c[i - 1]) {
       st = vx__fail(VX_ERR_FORMAT, "%s id %ld appears twice", what, c[i]);

@@ -14,6 +14,7 @@ vx_sources = files(
   'protocol.c',
   'checkpoint.c',
   'triangles.c',
+  'overdamped.c',
 )
 
 vx_c_args = ['-DVX_BUILDING_LIBRARY']

@@ -677,6 +677,16 @@ vx_status vx__network_check(const vx_network *net)
 
   for (k = 0; k < 4; k++)
     if (!isfinite(net->h[k])) return vx__fail(VX_ERR_NUMERIC, "box matrix entry %zu is not finite", k);
+  {
+    const vx_mechanics *m = &net->mech;
+    if (!isfinite(m->K) || !isfinite(m->A0) || !isfinite(m->Gamma) || !isfinite(m->Lambda0) ||
+        !isfinite(m->Sigma_a) || !isfinite(m->psi))
+      return vx__fail(VX_ERR_NUMERIC, "a mechanical parameter of the network is not finite");
+  }
+  for (c = 0; c < net->nc; c++)
+    if (!isfinite(net->cK[c]) || !isfinite(net->cA0[c]) || !isfinite(net->cGamma[c]))
+      return vx__fail(VX_ERR_NUMERIC, "cell %zu (id %ld) has a non-finite K, A0 or Gamma", c,
+                      net->cid[c]);
   if (!(box > 0)) return vx__fail(VX_ERR_TOPOLOGY, "box area det h = %g is not positive", box);
   for (v = 0; v < net->nv; v++)
     if (!isfinite(net->pos[2 * v]) || !isfinite(net->pos[2 * v + 1]))

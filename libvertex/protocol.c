@@ -2,6 +2,7 @@
  * App. A): OU tensions, box protocol, force balance, topology changes,
  * observers, checkpoints. */
 #include "protocol_internal.h"
+#include "overdamped.h"
 
 #include <gsl/gsl_randist.h>
 #include <math.h>
@@ -11,6 +12,9 @@
 #define VX_DEFAULT_DELTA_LAMBDA 0.06
 #define VX_DEFAULT_SUBSTEP_DEPTH 6
 #define VX_DEFAULT_TOPOLOGY_ROUNDS 20
+#define VX_DEFAULT_FRICTION 1e-3
+/* integrator_dt = 0: this fraction of xi / (K A0) (vertex/protocol.h) */
+#define VX_AUTO_STEP_FRACTION 0.1
 
 void vx_protocol_options_init(vx_protocol_options *o)
 {
@@ -28,6 +32,9 @@ void vx_protocol_options_init(vx_protocol_options *o)
   o->record_interval = 1;
   o->max_substep_depth = VX_DEFAULT_SUBSTEP_DEPTH;
   o->max_topology_rounds = VX_DEFAULT_TOPOLOGY_ROUNDS;
+  o->dynamics = VX_DYNAMICS_QUASISTATIC;
+  o->friction = VX_DEFAULT_FRICTION;
+  o->integrator_dt = 0;
 }
 
 vx_status vx__protocol_validate(const vx_protocol_options *o)
@@ -54,6 +61,13 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
   if (o->max_topology_rounds < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "max_topology_rounds = %d must be >= 1",
                     o->max_topology_rounds);
+  if (o->dynamics != VX_DYNAMICS_QUASISTATIC && o->dynamics != VX_DYNAMICS_OVERDAMPED)
+    return vx__fail(VX_ERR_INVALID_ARG, "unknown dynamics %d", (int)o->dynamics);
+  if (!(o->friction > 0) || !isfinite(o->friction))
+    return vx__fail(VX_ERR_INVALID_ARG, "friction = %g must be finite and > 0", o->friction);
+  if (!(o->integrator_dt >= 0) || !isfinite(o->integrator_dt))
+    return vx__fail(VX_ERR_INVALID_ARG, "integrator_dt = %g must be finite and >= 0",
+                    o->integrator_dt);
   return vx__topology_options_validate(&o->topo);
 }
 
@@ -384,6 +398,34 @@ out:
   return st;
 }
 
+/* VX_DYNAMICS_OVERDAMPED (overdamped.c, docs/protocol.md "Dynamics"):
+ * instead of force balance, integrate xi dR/dt = -dW/dR over the sub-step;
+ * a bond falling below l_t1 or a cell below a_min interrupts the
+ * integration for one topology round at that instant. */
+static vx_status vx__overdamped_substep(vx_protocol *p, double dt)
+{
+  double left = dt, h = p->opt.integrator_dt;
+  double ka = p->net->mech.K * p->net->mech.A0;
+  vx_status st;
+  if (h == 0) h = VX_AUTO_STEP_FRACTION * p->opt.friction / (ka > 0 ? ka : 1.0);
+  while (left > 0) {
+    double adv, t0 = vx__now();
+    int stopped, changed;
+    st = vx__overdamped_integrate(p->net, p->opt.friction, h, left,
+                                  p->opt.topology ? p->opt.topo.l_t1 : 0,
+                                  p->opt.topology ? p->opt.topo.a_min : 0, &adv, &stopped,
+                                  &p->last_stats);
+    p->t_solver += vx__now() - t0;
+    p->last_relaxations++;
+    if (st != VX_OK) return st;
+    left = stopped ? left - adv : 0;
+    if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
+    if (p->opt.topology && (st = vx__topology_round(p, p->time + dt - left, &changed)) != VX_OK)
+      return st;
+  }
+  return VX_OK;
+}
+
 /* One sub-step: box, force balance, topology rounds. */
 static vx_status vx__substep(vx_protocol *p, double dt)
 {
@@ -393,6 +435,7 @@ static vx_status vx__substep(vx_protocol *p, double dt)
   st = vx__box_step(p, dt);
   p->t_box += vx__now() - t0;
   if (st != VX_OK) return st;
+  if (p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) return vx__overdamped_substep(p, dt);
   st = vx__relax(p);
   /* a relaxation that fails because a bond collapses is resolved by the
    * T1 merge below; anything else is a failure of this sub-step */
@@ -439,6 +482,7 @@ vx_status vx_protocol_step(vx_protocol *p)
   double dt, t0;
   int depth, n = 1, k;
   vx_protocol_mark mark;
+  double *lam_before;
   if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_step: protocol is NULL");
   dt = p->opt.dt;
   if (!p->started) {
@@ -455,6 +499,11 @@ vx_status vx_protocol_step(vx_protocol *p)
    * read them at VX_PHASE_TOPOLOGY and VX_PHASE_STEP_END); clearing it keeps
    * the per-step copies O(N) on long runs */
   vx_network_clear_events(p->net);
+  /* the tensions before the OU update: a failed step restores them too, so
+   * that the network it leaves is the last balanced state */
+  lam_before = vx__malloc_array(p->net->nb ? p->net->nb : 1, sizeof(double));
+  if (!lam_before) return vx__fail(VX_ERR_NOMEM, "out of memory saving the tensions");
+  memcpy(lam_before, p->net->tension, p->net->nb * sizeof(double));
   t0 = vx__now();
   vx__ou_step(p, dt);
   p->t_tensions += vx__now() - t0;
@@ -462,7 +511,11 @@ vx_status vx_protocol_step(vx_protocol *p)
    * the new tensions) */
   vx_network_destroy(p->snapshot);
   p->snapshot = NULL;
-  if ((st = vx_network_clone(&p->snapshot, p->net)) != VX_OK) return st;
+  if ((st = vx_network_clone(&p->snapshot, p->net)) != VX_OK) {
+    memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
+    vx__free(lam_before);
+    return st;
+  }
   mark.rho = p->rho;
   mark.gamma = p->gamma;
   mark.counts = p->counts;
@@ -472,6 +525,9 @@ vx_status vx_protocol_step(vx_protocol *p)
     for (k = 0, st = VX_OK; k < n && st == VX_OK; k++) st = vx__substep(p, dt / n);
     if (st == VX_OK) break;
     if (st == VX_ERR_NOMEM || depth == p->opt.max_substep_depth) break;
+    /* an unstable overdamped integration is not cured by shorter steps of
+     * the protocol (the Euler step is set by integrator_dt) */
+    if (st == VX_ERR_NUMERIC && p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) break;
     /* undo and retry with twice as many sub-steps */
     vx__swap_networks(p->net, p->snapshot);
     vx_network_destroy(p->snapshot);
@@ -481,20 +537,27 @@ vx_status vx_protocol_step(vx_protocol *p)
     p->counts = mark.counts;
     {
       vx_status cs = vx_network_clone(&p->snapshot, p->net);
-      if (cs != VX_OK) return cs;
+      if (cs != VX_OK) {
+        memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
+        vx__free(lam_before);
+        return cs;
+      }
     }
   }
   if (st != VX_OK) {
     char msg[512];
     snprintf(msg, sizeof msg, "%s", vx_last_error());
     vx__swap_networks(p->net, p->snapshot);
+    memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
+    vx__free(lam_before);
     p->rho = mark.rho;
     p->gamma = mark.gamma;
     p->counts = mark.counts;
     return vx__fail(st, "step at t = %g failed with %d sub-steps (network restored to the last "
                         "balanced state): %s",
-                    p->time, 1 << p->opt.max_substep_depth, msg);
+                    p->time, n, msg);
   }
+  vx__free(lam_before);
   p->last_substeps = n;
   p->step++;
   p->time = p->t_origin + (double)p->step * dt;

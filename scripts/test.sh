@@ -6,7 +6,10 @@
 #   1. build-test/  plain build, -Dwerror=true (also builds the Doxygen
 #                   reference and checks it has no warning)
 #   2. build-asan/  -Db_sanitize=address,undefined -Db_lundef=false
-#                   -Dwerror=true, with LeakSanitizer on
+#                   -Dwerror=true -Dfault_injection=true, with LeakSanitizer
+#                   on (the failure-injection test, tests/test_faults.c,
+#                   runs here; the fuzz-corpus replay, suite 'fuzz', runs
+#                   in both builds)
 # Both build directories are wiped and rebuilt from scratch. The last line
 # printed is the sum over both runs: "N passed, M failed, K skipped"
 # (a build that fails counts as one failure). Exit status 0 only if nothing
@@ -91,7 +94,7 @@ export ASAN_OPTIONS=detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 test_args=(--timeout-multiplier 3)
 run_suite build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
-  -Ddocs=disabled
+  -Ddocs=disabled -Dfault_injection=true
 
 echo
 echo "== summary ($root)"

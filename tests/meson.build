@@ -21,6 +21,10 @@ vx_unit_tests = {
   'continuum': [['test_continuum.c'], [vx_test_dep, gsl_dep], 300],
   'topology': [['test_topology.c'], [vx_test_dep_internal], 600],
   'triangles': [['test_triangles.c'], [vx_test_dep_internal], 600],
+  'failure': [['test_failure.c'], [vx_test_dep], 120],
+  # reliability (issue 9, docs/reliability.md)
+  'numeric': [['test_numeric.c'], [vx_test_dep_internal], 120],
+  'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
 }
 
 foreach name, spec : vx_unit_tests
@@ -29,5 +33,36 @@ foreach name, spec : vx_unit_tests
     workdir: meson.current_build_dir())
 endforeach
 
+# Failure injection (docs/reliability.md): only in -Dfault_injection=true
+# builds; the ASan run of scripts/test.sh is one. The test replaces
+# SuiteSparse_config's allocator to inject CHOLMOD failures too.
+if get_option('fault_injection')
+  vx_ssconfig_dep = cc.find_library('suitesparseconfig', required: true)
+  test('faults', executable('test_faults', 'test_faults.c',
+      dependencies: [vx_test_dep, cholmod_dep, vx_ssconfig_dep]),
+    suite: 'unit', timeout: 300, workdir: meson.current_build_dir())
+endif
+
+# Driver of scripts/soak.sh (kill-and-resume soak test; not a unit test).
+executable('soak_run', 'soak_run.c', dependencies: [vx_test_dep])
+
+# meson test --setup helgrind threads: the thread test under valgrind's
+# race detector (docs/reliability.md).
+vx_valgrind = find_program('valgrind', required: false)
+if vx_valgrind.found()
+  add_test_setup('helgrind', exe_wrapper: [vx_valgrind, '--tool=helgrind', '--error-exitcode=1'],
+    timeout_multiplier: 40)
+endif
+
 # Packaging tests: header self-containment, exported symbols, downstream build.
 subdir('infra')
+
+# Smoke runs of the figure programs (examples/fig*) at --scale smoke.
+if import('fs').exists('figures/meson.build')
+  subdir('figures')
+endif
+
+# Fuzz-corpus replay (tests/fuzz).
+if import('fs').exists('fuzz/meson.build')
+  subdir('fuzz')
+endif

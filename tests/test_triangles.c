@@ -398,6 +398,9 @@ static void run_by_hand(vx_network *net, vx_analyser **an, int na, int nsteps, r
   rs->box_sxx = rs->box_sxy = rs->box_rot = 0;
   rs->t1 = 0;
   vx_solver_options_init(&so);
+  /* as the protocol does: a collapsing bond stops the relaxation for the
+   * topology step instead of costing FIRE fallbacks */
+  if (rs->topology) so.stop_bond_length = to.l_t1;
   VXT_STATUS(vx_solver_create(&solver, &so), VX_OK, "solver");
   for (i = 0; i < na; i++) prev[i] = cum(an[i]);
   for (step = 0; step < nsteps; step++) {
@@ -510,14 +513,16 @@ static void test_whole_box(void)
 static void test_closure(void)
 {
   vx_network *net = disordered(10, 10, 0.03, 5);
-  vx_analyser *an[8];
+  vx_analyser *an[6];
   run_spec rs;
   int k, nv = 0;
-  struct { vx_integration s; int pts, sub; } var[4] = {
+  /* the default (2-point Gauss), 1-point Gauss, and the first-order scheme
+   * for comparison (docs/triangles.md: why Gauss is the default) */
+  struct { vx_integration s; int pts, sub; } var[3] = {
       {VX_INTEGRATION_GAUSS, 2, 1}, {VX_INTEGRATION_GAUSS, 1, 1},
-      {VX_INTEGRATION_FIRST_ORDER, 1, 1}, {VX_INTEGRATION_FIRST_ORDER, 1, 10}};
+      {VX_INTEGRATION_FIRST_ORDER, 1, 1}};
   if (!net) return;
-  for (k = 0; k < 8; k++) {
+  for (k = 0; k < 6; k++) {
     vx_analyser_options o;
     vx_analyser_options_init(&o);
     o.integration = var[k / 2].s;
@@ -542,7 +547,17 @@ static void test_closure(void)
            nrm(d.residual), nrm(d.residual) / nrm(d.total), d.t1.xx, d.t1.xy, d.correlation.xx,
            d.correlation.xy, d.elongation.xx, d.elongation.xy, d.t1.xx + d.correlation.xx,
            d.t1.xy + d.correlation.xy);
+    /* acceptance 3 of the analyser: the summed residual of the Gauss
+     * schemes stays below 1e-3 |V~| over 10 tau (it is quadrature error
+     * of O(dt^2) per step plus rounding; measured ~1e-5) */
+    if (var[k / 2].s == VX_INTEGRATION_GAUSS)
+      VXT_CHECK(nrm(d.residual) < 1e-3 * nrm(d.total),
+                "closure %s, Gauss %d points: residual %.2e < 1e-3 |V~| = %.2e",
+                kind_name(kinds[k % 2]), var[k / 2].pts, nrm(d.residual), 1e-3 * nrm(d.total));
   }
+  /* the imposed shear: V~xx = V0 t exactly (whole-box identity) */
+  VXT_NEAR(cum(an[0]).total.xx, 0.2 * 10.0, 1e-9, "closure run: V~xx = V0 t (dual)");
+  VXT_NEAR(cum(an[1]).total.xx, 0.2 * 10.0, 1e-9, "closure run: V~xx = V0 t (subcellular)");
   printf("# closure: %zu topology rounds\n", rs.t1);
   for (k = 0; k < nv; k++) vx_analyser_destroy(an[k]);
   vx_network_destroy(net);
@@ -1248,7 +1263,9 @@ static void test_cost(void)
   vx_analyser *an[2];
   double t0, ca, cb, obs;
   int k;
-  vx_network_create_hexagonal(&net, 30, 30, NULL);
+  /* 16x16: big enough for T1s in the measured tau; the speed figures for
+   * 30x30 and larger come from examples/speed (docs/performance.md) */
+  vx_network_create_hexagonal(&net, 16, 16, NULL);
   vx_protocol_options_init(&o);
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "cost: protocol");
   /* 2 tau at DeltaLambda / Lambda0 = 0.5 disorder the lattice: T1s */
@@ -1278,7 +1295,7 @@ static void test_cost(void)
     /* the ratio in one run: the protocol's observer timer (both
      * analysers and the observables the protocol computes for every
      * notification) against the rest of the same run */
-    printf("# cost: 30x30, 1 tau (100 steps, %zu T1): with both analysers %.2f s CPU, of which "
+    printf("# cost: 16x16, 1 tau (100 steps, %zu T1): with both analysers %.2f s CPU, of which "
            "observers %.2f s = %.1f%% of the rest; the same run without analysers %.2f s CPU\n",
            c.t1, cb, obs, 100 * obs / (cb - obs), ca);
   }

@@ -36,6 +36,16 @@ extern "C" {
 typedef struct vx_protocol vx_protocol;
 
 /**
+ * @brief How the vertices follow the tensions and the box within a step
+ *        (docs/protocol.md, "Dynamics").
+ * @since 0.2
+ */
+typedef enum vx_dynamics {
+  VX_DYNAMICS_QUASISTATIC = 0, /**< Force balance after every change (the paper's model; default). */
+  VX_DYNAMICS_OVERDAMPED = 1   /**< Overdamped motion xi dR/dt = -dW/dR, integrated by explicit Euler over each step; the quasistatic model is its limit xi -> 0. */
+} vx_dynamics;
+
+/**
  * @brief Protocol options; initialise with vx_protocol_options_init().
  * @since 0.1
  */
@@ -52,6 +62,10 @@ typedef struct vx_protocol_options {
   int record_interval;       /**< The observer is called every this many steps. Default 1. */
   int max_substep_depth;     /**< A failing step is halved up to this many times (2^depth sub-steps). Default 6. */
   int max_topology_rounds;   /**< Topology/relaxation rounds per step before giving up. Default 20. */
+  /* since 0.2 */
+  vx_dynamics dynamics;      /**< VX_DYNAMICS_QUASISTATIC (default) or VX_DYNAMICS_OVERDAMPED; the solver options are unused with the latter. */
+  double friction;           /**< Overdamped dynamics: vertex friction xi [K A0 tau_Lambda] (a force K A0^{3/2} moves a vertex by sqrt(A0) in xi/(K A0) tau_Lambda). Default 1e-3: cell-scale relaxation takes ~xi/(K A0) = 10^-3 tau_Lambda, close to the quasistatic limit. Must be finite and > 0. */
+  double integrator_dt;      /**< Overdamped dynamics: largest explicit Euler step h [tau_Lambda] (each step dt is split into equal steps <= h). Default 0, meaning 0.1 xi/(K A0) (= 1e-4 at the default friction), a factor ~2.5 below the measured stability limit h ~ 0.25 xi/(K A0) of Table I networks; above the limit the integration blows up and the step fails with VX_ERR_NUMERIC. Must be finite and >= 0. */
 } vx_protocol_options;
 
 /**

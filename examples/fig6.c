@@ -1,0 +1,126 @@
+/* fig6: paper Fig. 6, the nonlinear continuum model fitted to both
+ * pure-shear rates at once.
+ *
+ * Runs (or reads back: the sweep tags are those of fig3 and fig4) the
+ * pure-shear ensembles at V~xx = 0.05 and 0.2 (pureshear.h) and fits the
+ * nonlinear model sigma~ = mu_s q, r = (k1 + 2 k3 |q|^2) q (App. D form,
+ * docs/continuum.md; mu_s, k1, k3 free, one set for both rates) to the
+ * ensemble means of Q_xx (dual) and Sigma~_xx of both runs, weighted by
+ * their standard errors. Standard errors: stratified delete-one jackknife
+ * over realizations (least-squares errors printed too). Paper: k1 = 0.32,
+ * k3 = 4.72, mu_s = 0.47 (the paper does not state the convention of its
+ * fitted k3; in the main text's Eq. 8 form it would be twice ours).
+ * The linear model fitted to both rates is given for comparison.
+ *
+ * Writes fig6_fit.tsv, fig6_v0.05.tsv, fig6_v0.2.tsv; draws fig6.png.
+ *
+ * Usage: fig6 [--scale smoke|quick|paper] [common options] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "figcommon.h"
+#include "pureshear.h"
+
+int main(int argc, char **argv)
+{
+  fig_args a;
+  const int nreal[3] = {2, 12, 100};
+  const double rates[2] = {0.05, 0.2};
+  pureshear_params p[2];
+  pureshear_set set[2];
+  double *res[2] = {NULL, NULL}, t_start, se_jk[VX_FIT_MAX_PARAMS];
+  vx_continuum_model nl, lin;
+  vx_continuum_fit_result fit, fitl;
+  int rc, g, ok = 0;
+  size_t j;
+  fig_tsv *t = NULL;
+
+  rc = fig_parse(&a, argc, argv, "fig6",
+                 "paper Fig. 6: nonlinear continuum model, one fit to V~xx = 0.05 and 0.2", nreal,
+                 NULL, 0);
+  if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
+  t_start = fig_now();
+  for (g = 0; g < 2; g++) {
+    pureshear_defaults(&p[g], a.scale, rates[g]);
+    res[g] = malloc((size_t)a.realizations * (size_t)pureshear_result_size(&p[g]) * sizeof *res[g]);
+    if (!res[g]) {
+      fprintf(stderr, "fig6: error: out of memory\n");
+      goto done;
+    }
+    if (pureshear_run(&a, &p[g], a.realizations, res[g]) != 0) goto done;
+    set[g].p = &p[g];
+    set[g].results = res[g];
+    set[g].n = a.realizations;
+  }
+  if (!fig_is_root(&a)) {
+    ok = 1;
+    goto done;
+  }
+  printf("fig6: %d realizations per rate of %dx%d, %s scale (simulation %.1f s)\n",
+         a.realizations, p[0].nx, p[0].ny, fig_scale_name(a.scale), fig_now() - t_start);
+
+  vx_continuum_model_init(&nl, VX_MODEL_NONLINEAR); /* start: the paper's values */
+  if (pureshear_fit(&nl, &fit, 0, set, 2, -1, -1) != VX_OK) {
+    fprintf(stderr, "fig6: error: nonlinear fit: %s\n", vx_last_error());
+    goto done;
+  }
+  pureshear_jackknife(&nl, &fit, 0, set, 2, se_jk);
+  vx_continuum_model_init(&lin, VX_MODEL_LINEAR);
+  if (pureshear_fit(&lin, &fitl, 0, set, 2, -1, -1) != VX_OK) {
+    fprintf(stderr, "fig6: error: linear fit to both rates: %s\n", vx_last_error());
+    goto done;
+  }
+
+  t = fig_tsv_open(&a, "fig6_fit.tsv",
+                   "nonlinear continuum model (sigma~ = mu_s q, r = (k1 + 2 k3 |q|^2) q) fitted "
+                   "to the V~xx = 0.05 and 0.2 ensembles at once (Q_xx dual and Sigma~_xx)");
+  if (!t) goto done;
+  for (g = 0; g < 2; g++) pureshear_describe(t, g == 0 ? "0.05 run: " : "0.2 run: ", &p[g]);
+  fig_tsv_param(t, "se", "stratified delete-one jackknife over realizations (NaN with fewer "
+                         "than 3); *_lsq_se rows: least-squares SE");
+  fig_tsv_param(t, "k3", "App. D convention of libvertex; the paper does not state the "
+                         "convention of its 4.72 (main-text Eq. 8 form: 2 x ours)");
+  fig_tsv_param(t, "fit", "nonlinear chi2/dof = %.4g (%zu residuals); linear on both rates "
+                          "chi2/dof = %.4g",
+                fit.reduced_chi2, fit.n_residuals, fitl.reduced_chi2);
+  fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
+  printf("nonlinear fit to V~xx = 0.05 and 0.2 (SE: jackknife over realizations):\n");
+  for (j = 0; j < fit.n_params; j++) {
+    vx_continuum_param prm = fit.param[j];
+    double paper = prm == VX_PARAM_MU_S ? 0.47 : prm == VX_PARAM_K1 ? 0.32
+                 : prm == VX_PARAM_K3 ? 4.72 : NAN;
+    char name[64];
+    pureshear_row(t, vx_continuum_param_name(prm), pureshear_param_value(&nl, prm), se_jk[j], paper, NULL);
+    snprintf(name, sizeof name, "%s_lsq_se", vx_continuum_param_name(prm));
+    pureshear_row(t, name, fit.std_error[j], NAN, NAN, NULL);
+  }
+  pureshear_row(t, "chi2_dof_nonlinear", fit.reduced_chi2, NAN, NAN, NULL);
+  printf("linear model fitted to both rates, for comparison (least-squares SE):\n");
+  for (j = 0; j < fitl.n_params; j++) {
+    char name[64];
+    snprintf(name, sizeof name, "%s_linear_both_rates", vx_continuum_param_name(fitl.param[j]));
+    pureshear_row(t, name, pureshear_param_value(&lin, fitl.param[j]), fitl.std_error[j], NAN, NULL);
+  }
+  pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
+  if (fig_tsv_close(t) != 0) {
+    t = NULL;
+    goto done;
+  }
+  t = NULL;
+  if (pureshear_write_model(&a, "fig6_v0.05.tsv",
+                            "V~xx = 0.05 ensemble and the nonlinear model fitted to both rates",
+                            &set[0], &nl) != 0 ||
+      pureshear_write_model(&a, "fig6_v0.2.tsv",
+                            "V~xx = 0.2 ensemble and the nonlinear model fitted to both rates",
+                            &set[1], &nl) != 0)
+    goto done;
+  printf("fig6: %.1f s\n", fig_now() - t_start);
+  ok = 1;
+  if (fig_plot(&a, "fig6") != 0) ok = 0;
+done:
+  if (t) fig_tsv_close(t);
+  free(res[0]);
+  free(res[1]);
+  return fig_finish(&a, ok ? 0 : 1);
+}

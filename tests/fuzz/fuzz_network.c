@@ -1,0 +1,66 @@
+/* Fuzz target: the network file reader (vx_network_read_buffer).
+ * Properties checked on every input:
+ * - a failure returns one of the documented statuses (FORMAT, VERSION,
+ *   NOMEM) with *out == NULL and a non-empty message;
+ * - an accepted network passes vx_network_check() and has finite energy;
+ * - write -> read -> write reproduces the file byte for byte (the format
+ *   is exact: hex floats, positions kept as written). */
+#include "fuzz.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vertex/network.h"
+
+static void round_trip(const vx_network *net)
+{
+  char p1[512], p2[512];
+  unsigned char *b1, *b2;
+  size_t n1, n2;
+  vx_network *back = NULL;
+  vx_status st;
+  vxf_temp_path(p1, sizeof p1, "net1", "txt");
+  vxf_temp_path(p2, sizeof p2, "net2", "txt");
+  st = vx_network_write(net, p1);
+  if (st != VX_OK) vxf_fail("accepted network cannot be written: %s", vx_last_error());
+  b1 = vxf_read_file(p1, &n1);
+  if (!b1) vxf_fail("cannot read back %s", p1);
+  st = vx_network_read_buffer(&back, (const char *)b1, n1);
+  if (st != VX_OK) vxf_fail("written network is not readable: %s", vx_last_error());
+  st = vx_network_write(back, p2);
+  if (st != VX_OK) vxf_fail("re-read network cannot be written: %s", vx_last_error());
+  b2 = vxf_read_file(p2, &n2);
+  if (!b2) vxf_fail("cannot read back %s", p2);
+  if (n1 != n2 || memcmp(b1, b2, n1) != 0) vxf_fail("write/read/write is not the identity");
+  vx_network_destroy(back);
+  free(b1);
+  free(b2);
+  remove(p1);
+  remove(p2);
+}
+
+static long accepted = 0;
+long vxf_accepted(void) { return accepted; }
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+  vx_network *net = (vx_network *)&net; /* must be reset to NULL */
+  vx_status st = vx_network_read_buffer(&net, (const char *)data, size);
+  if (st != VX_OK) {
+    if (net != NULL) vxf_fail("failed read (%d) left *out non-NULL", (int)st);
+    if (st != VX_ERR_FORMAT && st != VX_ERR_VERSION && st != VX_ERR_NOMEM)
+      vxf_fail("undocumented status %d (%s): %s", (int)st, vx_status_string(st), vx_last_error());
+    if (vx_last_error()[0] == 0) vxf_fail("failure %d without a message", (int)st);
+    return 0;
+  }
+  if (!net) vxf_fail("VX_OK but *out is NULL");
+  if ((st = vx_network_check(net)) != VX_OK)
+    vxf_fail("accepted network fails vx_network_check: %s", vx_last_error());
+  if (!isfinite(vx_network_energy(net))) vxf_fail("accepted network has non-finite energy");
+  accepted++;
+  round_trip(net);
+  vx_network_destroy(net);
+  return 0;
+}
