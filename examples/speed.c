@@ -391,6 +391,14 @@ static int run_protocol(const fig_args *a, const proto_scale *ps, const variant 
   fig_tsv *t, *ts;
   const variant ref = {"reference", VX_DYNAMICS_QUASISTATIC, 0.0025, 1e-12, 0, 0};
   if (!qr || !sr || !q || !s || !evr || !ev) return fprintf(stderr, "speed: out of memory\n"), -1;
+  /* the outputs first: fig_tsv_open creates the output directory, where
+   * the prepared state is saved */
+  ts = fig_tsv_open(a, "speed_protocol_series.tsv",
+                    "Q_xx(t) and Sigma~_xx(t) of every variant of the whole-protocol chart");
+  t = fig_tsv_open(a, "speed_protocol.tsv",
+                   "whole protocol: wall time of the pure shear against the relative error of "
+                   "Q_xx(t) and Sigma~_xx(t) versus the reference run");
+  if (!t || !ts) return -1;
   snprintf(ckpt, sizeof ckpt, "%s/speed_prepared.ckpt", a->out);
   /* the prepared state: fig3's preparation (fixed box, DeltaLambda 0.06) */
   if (vx_network_create_hexagonal(&net, ps->nx, ps->ny, NULL) != VX_OK) return fail("create");
@@ -411,12 +419,6 @@ static int run_protocol(const fig_args *a, const proto_scale *ps, const variant 
          "%.4f, %.0f topology events, the first after t = %g\n",
          wall_ref, qr[0], qr[ns - 1], sr[0], sr[ns - 1], evr[ns - 1] - evr[0],
          (n_el - 1) * ps->sample);
-  ts = fig_tsv_open(a, "speed_protocol_series.tsv",
-                    "Q_xx(t) and Sigma~_xx(t) of every variant of the whole-protocol chart");
-  t = fig_tsv_open(a, "speed_protocol.tsv",
-                   "whole protocol: wall time of the pure shear against the relative error of "
-                   "Q_xx(t) and Sigma~_xx(t) versus the reference run");
-  if (!t || !ts) return -1;
   fig_tsv_param(t, "protocol",
                 "%dx%d hexagons, prepared %g tau at DeltaLambda 0.06 (fixed box, Newton), then "
                 "pure shear V~xx = %g for %g tau with the noise off; samples every %g tau",
@@ -685,9 +687,10 @@ static int run_features(const fig_args *a, int n, int warm, int meas)
   printf("  noise: on %.4f ms (%.2f%%), off %.4f ms (%.2f%%)\n", 1e3 * base.tensions,
          100 * base.tensions / step, 1e3 * c.tensions, 100 * c.tensions / step);
   vx_protocol_set_delta_lambda(p, 0.06);
-  /* topology checks: the topology rounds of a step, on; off costs nothing
-   * by construction (the round is skipped), measured anyway */
-  fprintf(f, "topology\ton\t%.6g\t%.4g\n", base.topology, base.topology / step);
+  /* the topology rounds of a step with T1s (DeltaLambda 0.06) */
+  fprintf(f, "topology(active)\ton\t%.6g\t%.4g\n", base.topology, base.topology / step);
+  printf("  topology rounds with T1s: %.4f ms (%.2f%%)\n", 1e3 * base.topology,
+         100 * base.topology / step);
   /* analyser: attached vs not (the observers' time and the step) */
   {
     vx_analyser *an;
@@ -704,18 +707,28 @@ static int run_features(const fig_args *a, int n, int warm, int meas)
     vx_analyser_destroy(an);
     vx_network_destroy(net);
   }
+  /* topology checks, on but idle and off: a network without T1s (regular
+   * hexagons at DeltaLambda/Lambda0 = 0.05, where no bond approaches the
+   * threshold; with T1s frozen at 0.5 a bond collapses within a few steps) */
   {
-    vx_protocol_options ot = o;
-    ot.topology = 0;
-    if (!(p = stationary_protocol(n, a->seed + 11u, &ot, &net))) return -1;
-    /* frozen topology: bonds may collapse; a failed step ends the
-     * measurement early, which only shortens it */
-    if (measure_steps(p, warm, meas, 0, &c) != 0) return -1;
-    fprintf(f, "topology\toff\t%.6g\t%.4g\n", c.topology, c.topology / step);
-    printf("  topology checks: on %.4f ms (%.2f%%), off %.4f ms (%.2f%%)\n", 1e3 * base.topology,
-           100 * base.topology / step, 1e3 * c.topology, 100 * c.topology / step);
-    vx_protocol_destroy(p);
-    vx_network_destroy(net);
+    step_cost con, coff;
+    int pass;
+    for (pass = 0; pass < 2; pass++) {
+      vx_protocol_options ot = o;
+      ot.delta_lambda = 0.006;
+      ot.topology = pass == 0;
+      if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) return fail("create");
+      if (vx_protocol_create(&p, net, &ot) != VX_OK) return fail("vx_protocol_create");
+      if (measure_steps(p, warm, meas, 0, pass == 0 ? &con : &coff) != 0) return -1;
+      vx_protocol_destroy(p);
+      vx_network_destroy(net);
+    }
+    fprintf(f, "topology(idle)\ton\t%.6g\t%.4g\n", con.topology, con.topology / con.total);
+    fprintf(f, "topology(idle)\toff\t%.6g\t%.4g\n", coff.topology, coff.topology / coff.total);
+    printf("  topology checks with nothing to do (low noise): on %.4f ms (%.2f%% of its %.3f ms "
+           "step), off %.4f ms\n",
+           1e3 * con.topology, 100 * con.topology / con.total, 1e3 * con.total,
+           1e3 * coff.topology);
   }
   /* active stress: one gradient evaluation with Sigma_a = 0 and 0.04 */
   {
@@ -753,6 +766,7 @@ int main(int argc, char **argv)
   proto_result pr = {INFINITY, INFINITY, INFINITY, NAN, INFINITY, INFINITY, NAN, INFINITY,
                      INFINITY};
   variant vars[24];
+  /* at most 4 + 12 variants below */
   int nv = 0, rc, k, m, nv_dummy;
   double expo = NAN, t_start, parts = 15;
   fig_tsv *t;
@@ -786,12 +800,16 @@ int main(int argc, char **argv)
     if (a.scale == FIG_QUICK) {
       rs = (relax_scale){{10, 30, 100}, 3, (1u << 1) | (1u << 3), 500, 3};
       ps = (proto_scale){10, 40, 5, 2, 0.2, 0.1};
-      sc = (scaling_scale){{10, 20, 32, 50, 70, 100}, 6, 2, 4};
+      /* 10^4 cells (100x100) only at paper scale: its preparation alone
+       * takes minutes (a T1 in nearly every relaxation, each a new analysis
+       * and factorization of 40,000 dofs) */
+      sc = (scaling_scale){{10, 20, 32, 50, 70, 0}, 5, 2, 4};
     } else {
       rs = (relax_scale){{10, 30, 100}, 3, 0x1f, 20000, 5};
       ps = (proto_scale){10, 40, 50, 6, 0.2, 0.1};
       sc = (scaling_scale){{10, 20, 32, 50, 70, 100}, 6, 20, 50};
     }
+    vars[nv++] = (variant){"newton dt 0.1", VX_DYNAMICS_QUASISTATIC, 0.1, 1e-10, 0, 0};
     vars[nv++] = (variant){"newton dt 0.05", VX_DYNAMICS_QUASISTATIC, 0.05, 1e-10, 0, 0};
     vars[nv++] = (variant){"newton dt 0.02", VX_DYNAMICS_QUASISTATIC, 0.02, 1e-10, 0, 0};
     vars[nv++] = (variant){"newton dt 0.005", VX_DYNAMICS_QUASISTATIC, 0.005, 1e-10, 0, 0};
@@ -800,8 +818,6 @@ int main(int argc, char **argv)
     vars[nv++] = (variant){"overdamped xi 1e-3", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-3, 0.1};
     vars[nv++] = (variant){"overdamped xi 1e-3 h/xi 0.3", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-3,
                            0.3};
-    vars[nv++] = (variant){"overdamped xi 1e-3 h/xi 0.6", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-3,
-                           0.6};
     vars[nv++] = (variant){"overdamped xi 1e-3 h/xi 1", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-3,
                            1.0};
     if (a.scale == FIG_PAPER) {

@@ -6,6 +6,7 @@
 
 #include <gsl/gsl_randist.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #define VX_DEFAULT_DT 0.01
@@ -115,8 +116,17 @@ vx_status vx_protocol_create(vx_protocol **out, vx_network *net, const vx_protoc
   *out = NULL;
   if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: network is NULL");
   if (opts) {
-    if (opts->struct_size < sizeof o) return vx__protocol_validate(opts);
-    o = *opts;
+    /* the 0.1 layout ends before `dynamics` (docs/api-stability.md): its
+     * fields are taken, the 0.2 fields keep their defaults */
+    const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
+    if (opts->struct_size == size_0_1) {
+      vx_protocol_options_init(&o);
+      memcpy((char *)&o + sizeof o.struct_size, (const char *)opts + sizeof o.struct_size,
+             size_0_1 - sizeof o.struct_size);
+    } else {
+      if (opts->struct_size < sizeof o) return vx__protocol_validate(opts);
+      o = *opts;
+    }
   } else {
     vx_protocol_options_init(&o);
   }

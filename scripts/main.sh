@@ -26,6 +26,11 @@ install_missing "${packages[@]}"
 
 build="build-main"
 out="figures"
+# CHOLMOD (Debian, SuiteSparse 5.12) opens OpenMP teams inside every
+# supernodal factorization with a compiled-in thread count that
+# OMP_NUM_THREADS does not override; with one realization per core they only
+# oversubscribe: capping them saves ~20% CPU (docs/performance.md).
+export OMP_THREAD_LIMIT=${OMP_THREAD_LIMIT:-1}
 if [ -f "$build/meson-private/coredata.dat" ]; then
   echo "== meson setup --reconfigure $build --buildtype=release"
   meson setup --reconfigure "$build" --buildtype=release
@@ -59,7 +64,11 @@ run() {
   rc=${PIPESTATUS[0]}
   set -e
   end=$(date +%s)
-  files=$(find "$out" -type f -newer "$stamp" ! -name index.md | sort | sed "s|^$out/||" | tr '\n' ' ')
+  # the per-realization results under runs/ are counted, not listed
+  files=$(find "$out" -type f -newer "$stamp" ! -name index.md ! -path "$out/runs/*" | sort |
+    sed "s|^$out/||" | tr '\n' ' ')
+  nruns=$(find "$out/runs" -type f -newer "$stamp" 2>/dev/null | wc -l)
+  if [ "$nruns" -gt 0 ]; then files="$files runs/: $nruns realization files"; fi
   if [ "$rc" -ne 0 ]; then
     echo "error: '$*' exited with status $rc" >&2
     failures=$((failures + 1))
@@ -102,6 +111,13 @@ fi
     echo
     echo "No figure program exists yet, so no figure of the paper was reproduced."
   fi
+  for png in "$out"/*.png; do
+    [ -f "$png" ] || continue
+    echo
+    echo "## $(basename "$png" .png)"
+    echo
+    echo "![$(basename "$png" .png)]($(basename "$png"))"
+  done
 } > "$index"
 
 echo

@@ -28,6 +28,10 @@ source scripts/install-missing.sh
 
 install_missing "${packages[@]}"
 
+# CHOLMOD's OpenMP teams (compiled-in size) only oversubscribe the 2 cores
+# that run 2 tests at a time: cap them (docs/performance.md)
+export OMP_THREAD_LIMIT=${OMP_THREAD_LIMIT:-1}
+
 total_pass=0
 total_fail=0
 total_skip=0

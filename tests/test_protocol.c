@@ -3,6 +3,7 @@
  * reproducibility (issue 4, acceptance 1-5). */
 #define _DEFAULT_SOURCE 1
 #include <signal.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -381,8 +382,35 @@ static void test_checkpoint_topology(void)
   vx_network_destroy(n1);
 }
 
+/* Options compiled against the 0.1 headers (struct ending before
+ * `dynamics`) are accepted; the appended fields take their defaults and
+ * whatever lies beyond the old size is not read (docs/api-stability.md). */
+static void test_options_0_1(void)
+{
+  vx_network *net;
+  vx_protocol *p = NULL;
+  vx_protocol_options o;
+  vx_network_create_hexagonal(&net, 4, 4, NULL);
+  vx_protocol_options_init(&o);
+  o.struct_size = offsetof(vx_protocol_options, dynamics);
+  o.dynamics = (vx_dynamics)7; /* garbage beyond the 0.1 size */
+  o.friction = -1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "0.1 layout accepted");
+  if (p) VXT_STATUS(vx_protocol_step(p), VX_OK, "0.1 layout: quasistatic step");
+  vx_protocol_destroy(p);
+  p = NULL;
+  o.struct_size = offsetof(vx_protocol_options, dynamics) - 1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG, "unknown size rejected");
+  VXT_CHECK(p == NULL, "no protocol on error");
+  o.struct_size = sizeof o;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG,
+             "current layout: the garbage dynamics is read and rejected");
+  vx_network_destroy(net);
+}
+
 int main(void)
 {
+  test_options_0_1();
   test_checkpoint_topology();
   ou_stats(0.05, 400);
   ou_stats(0.001, 40);

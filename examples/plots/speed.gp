@@ -53,7 +53,7 @@ set offsets graph 0.05, graph 0.3, graph 0.05, graph 0.05
 set multiplot layout 1,2 title "Pure shear (fig3 protocol): wall time against the error versus the reference (Newton 1e-12, dt 0.0025)"
 set xlabel "wall time of the shear [s]"
 set format x "10^{%T}"
-set key bottom left
+set key bottom right
 do for [j=0:1] {
   set title (j == 0 ? "Q_{xx}(t), dual triangulation" : "shear stress Sigma~_{xx}(t)")
   set ylabel (j == 0 ? "max_t |Q_{xx} - Q_{xx}^{ref}| / max_t |Q_{xx}^{ref} - Q_{xx}^{ref}(0)|" : \

@@ -14,3 +14,18 @@ if py3.found()
       workdir: meson.current_build_dir())
   endforeach
 endif
+
+# The MPI ensemble gives the same TSV data as the threaded run (issue 7,
+# acceptance 6): fig3's smoke sweep with `mpirun -np 2`. Skipped (77)
+# unless configured with -Dmpi=enabled and mpirun is installed.
+if py3.found()
+  foreach f : fig_built
+    if f[0] == 'fig3'
+      test('fig3-mpi', py3,
+        args: [files('mpi.py'), mpi_dep.found() ? '1' : '0', f[0], f[1]],
+        suite: 'figures',
+        timeout: 300,
+        workdir: meson.current_build_dir())
+    endif
+  endforeach
+endif
