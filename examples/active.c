@@ -98,29 +98,7 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
   (void)a;
   snprintf(who, sizeof who, "active realization %d (psi = %.4f, V~xx = %g, seed %lu)",
            task->index, p->psi[ip], p->rate[ir], task->seed);
-  if (task->checkpoint) {
-    FILE *f = fopen(task->checkpoint, "rb");
-    if (f) {
-      fclose(f);
-      if (vx_protocol_load(&pr, &net, task->checkpoint) == VX_OK) {
-        /* the prepared state, or a mid-shear state that steady_measure
-         * resumes; anything else is discarded */
-        loaded = steady_checkpoint_state(task->checkpoint, vx_protocol_time(pr), p->prepare,
-                                         p->dt, steady_max_samples(&p->so));
-        if (!loaded) {
-          fprintf(stderr, "%s: note: checkpoint %s is inconsistent with its samples: starting "
-                          "over\n",
-                  who, task->checkpoint);
-          vx_protocol_destroy(pr);
-          vx_network_destroy(net);
-          pr = NULL;
-          net = NULL;
-        }
-      } else
-        fprintf(stderr, "%s: ignoring unreadable checkpoint %s: %s\n", who, task->checkpoint,
-                vx_last_error());
-    }
-  }
+  loaded = steady_resume(task->checkpoint, who, p->prepare, p->dt, &p->so, &pr, &net);
   if (!loaded) {
     vx_mechanics_init(&mech);
     mech.Sigma_a = p->sigma_a;

@@ -61,7 +61,7 @@ int main(int argc, char **argv)
   double *res[2] = {NULL, NULL}, t_start, se_jk[VX_FIT_MAX_PARAMS];
   vx_continuum_model lin, lin02;
   vx_continuum_fit_result fit, fit02;
-  int rc, g, ok = 0;
+  int rc, ok = 0;
   size_t j;
   fig_tsv *t = NULL;
 
@@ -70,18 +70,7 @@ int main(int argc, char **argv)
                  nreal, NULL, 0);
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   t_start = fig_now();
-  for (g = 0; g < 2; g++) {
-    pureshear_defaults(&p[g], a.scale, rates[g]);
-    res[g] = malloc((size_t)a.realizations * (size_t)pureshear_result_size(&p[g]) * sizeof *res[g]);
-    if (!res[g]) {
-      fprintf(stderr, "fig4: error: out of memory\n");
-      goto done;
-    }
-    if (pureshear_run(&a, &p[g], a.realizations, res[g]) != 0) goto done;
-    set[g].p = &p[g];
-    set[g].results = res[g];
-    set[g].n = a.realizations;
-  }
+  if (pureshear_run_rates(&a, rates, 2, p, res, set) != 0) goto done;
   if (!fig_is_root(&a)) {
     ok = 1;
     goto done;

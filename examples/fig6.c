@@ -41,18 +41,7 @@ int main(int argc, char **argv)
                  NULL, 0);
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   t_start = fig_now();
-  for (g = 0; g < 2; g++) {
-    pureshear_defaults(&p[g], a.scale, rates[g]);
-    res[g] = malloc((size_t)a.realizations * (size_t)pureshear_result_size(&p[g]) * sizeof *res[g]);
-    if (!res[g]) {
-      fprintf(stderr, "fig6: error: out of memory\n");
-      goto done;
-    }
-    if (pureshear_run(&a, &p[g], a.realizations, res[g]) != 0) goto done;
-    set[g].p = &p[g];
-    set[g].results = res[g];
-    set[g].n = a.realizations;
-  }
+  if (pureshear_run_rates(&a, rates, 2, p, res, set) != 0) goto done;
   if (!fig_is_root(&a)) {
     ok = 1;
     goto done;

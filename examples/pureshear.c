@@ -473,3 +473,23 @@ void pureshear_row(fig_tsv *t, const char *name, double value, double se, double
     printf("  %s: not available at this scale\n", name);
   }
 }
+
+int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
+                        pureshear_params *p, double **res, pureshear_set *set)
+{
+  int g;
+  for (g = 0; g < n_rates; g++) {
+    pureshear_defaults(&p[g], a->scale, rates[g]);
+    res[g] = malloc((size_t)a->realizations * (size_t)pureshear_result_size(&p[g]) *
+                    sizeof *res[g]);
+    if (!res[g]) {
+      fprintf(stderr, "%s: error: out of memory\n", a->name);
+      return 1;
+    }
+    if (pureshear_run(a, &p[g], a->realizations, res[g]) != 0) return 1;
+    set[g].p = &p[g];
+    set[g].results = res[g];
+    set[g].n = a->realizations;
+  }
+  return 0;
+}

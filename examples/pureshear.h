@@ -97,6 +97,12 @@ typedef struct {
   int n;                  /**< realizations */
 } pureshear_set;
 
+/** Run (or load) the sweeps at rates[0..n_rates-1] with the defaults of
+ *  the scale: fills p[g], allocates res[g] (free() them; NULL-initialise
+ *  the array) and sets set[g]. Returns 0, or 1 with a message on stderr. */
+int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
+                        pureshear_params *p, double **res, pureshear_set *set);
+
 /** The field of Q that is fitted: the dual triangulation's mean
  *  elongation (the paper's Q, the TissueMiner convention). */
 #define PS_FIT_Q (PS_DUAL + PS_Q)

@@ -306,6 +306,39 @@ static inline int steady_max_samples(const steady_options *o)
   return (int)ceil((o->t_max + o->t_avg) / o->sample_dt) + 2;
 }
 
+/* Resume a task from its checkpoint `ckpt` (may be NULL or absent):
+ * returns steady_checkpoint_state() of the loaded protocol (1 prepared,
+ * 2 mid-shear) with *pr, *net set, or 0 with both NULL when there is
+ * nothing usable (an unreadable or inconsistent checkpoint is noted on
+ * stderr and ignored; `who` names the run). */
+static inline int steady_resume(const char *ckpt, const char *who, double t_prepare, double dt,
+                                const steady_options *so, vx_protocol **pr, vx_network **net)
+{
+  FILE *f;
+  int loaded;
+  *pr = NULL;
+  *net = NULL;
+  if (!ckpt || !(f = fopen(ckpt, "rb"))) return 0;
+  fclose(f);
+  if (vx_protocol_load(pr, net, ckpt) != VX_OK) {
+    fprintf(stderr, "%s: ignoring unreadable checkpoint %s: %s\n", who, ckpt, vx_last_error());
+    return 0;
+  }
+  /* the prepared state, or a mid-shear state that steady_measure resumes;
+   * anything else is discarded */
+  loaded = steady_checkpoint_state(ckpt, vx_protocol_time(*pr), t_prepare, dt,
+                                   steady_max_samples(so));
+  if (!loaded) {
+    fprintf(stderr, "%s: note: checkpoint %s is inconsistent with its samples: starting over\n",
+            who, ckpt);
+    vx_protocol_destroy(*pr);
+    vx_network_destroy(*net);
+    *pr = NULL;
+    *net = NULL;
+  }
+  return loaded;
+}
+
 /* Mark `out` (n values) as a failed run at time t. */
 static inline void steady_failed(double *out, int n, double t)
 {

@@ -2,7 +2,9 @@
  * Properties checked on every input:
  * - a failure returns one of the documented statuses (FORMAT, VERSION,
  *   NOMEM) with *out == NULL and a non-empty message;
- * - an accepted network passes vx_network_check() and has finite energy;
+ * - an accepted network passes vx_network_check(); if its energy
+ *   overflows (huge but finite coordinates), the solver refuses it with
+ *   VX_ERR_NUMERIC;
  * - write -> read -> write reproduces the file byte for byte (the format
  *   is exact: hex floats, positions kept as written). */
 #include "fuzz.h"
@@ -13,6 +15,7 @@
 #include <string.h>
 
 #include "vertex/network.h"
+#include "vertex/solver.h"
 
 static void round_trip(const vx_network *net)
 {
@@ -58,7 +61,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   if (!net) vxf_fail("VX_OK but *out is NULL");
   if ((st = vx_network_check(net)) != VX_OK)
     vxf_fail("accepted network fails vx_network_check: %s", vx_last_error());
-  if (!isfinite(vx_network_energy(net))) vxf_fail("accepted network has non-finite energy");
+  if (!isfinite(vx_network_energy(net))) {
+    /* valid but overflowing (a box of 1e241, found after 1.2e7 runs): not
+     * excluded by the format's contract, but the solver must refuse it */
+    vx_solver *s = NULL;
+    if (vx_solver_create(&s, NULL) != VX_OK) vxf_fail("solver: %s", vx_last_error());
+    st = vx_solver_relax(s, net, NULL);
+    if (st != VX_ERR_NUMERIC)
+      vxf_fail("relax of a network with non-finite energy: %s (%s)", vx_status_string(st),
+               vx_last_error());
+    vx_solver_destroy(s);
+  }
   accepted++;
   round_trip(net);
   vx_network_destroy(net);
