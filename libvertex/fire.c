@@ -110,8 +110,7 @@ vx_status vx__relax_fire(vx_solver *s, vx_network *net, vx_relax_stats *st, int 
       memcpy(xold, x, n * sizeof(double));
       for (i = 0; i < n; i++) x[i] += scale * dt * vel[i];
     }
-    if (s->opt.stop_bond_length > 0 &&
-        (st->short_bond = vx__short_bond(net, s->opt.stop_bond_length)) >= 0) {
+    if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
       st->iterations += it + 1;
       return vx__fail(VX_ERR_NOT_CONVERGED, "FIRE: bond %ld became shorter than %g at step %d",
                       st->short_bond, s->opt.stop_bond_length, it + 1);

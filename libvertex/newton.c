@@ -481,8 +481,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       continue;
     }
     ls_fail = 0;
-    if (s->opt.stop_bond_length > 0 &&
-        (st->short_bond = vx__short_bond(net, s->opt.stop_bond_length)) >= 0) {
+    if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
       st->iterations += it + 1;
       return vx__fail(VX_ERR_NOT_CONVERGED,
                       "Newton: bond %ld became shorter than stop_bond_length %g at iteration %d",

@@ -95,6 +95,7 @@ void vx_solver_destroy(vx_solver *s)
 {
   if (!s) return;
   vx__newton_free(s);
+  vx__free(s->short_skip);
   vx__free(s->g);
   vx__free(s->p);
   vx__free(s->x0);
@@ -171,6 +172,19 @@ long vx__short_bond(const vx_network *net, double lmin)
   double l[2];
   if (!(lmin > 0)) return -1;
   for (b = 0; b < net->nb; b++) {
+    vx__bond_vector(net, (int)b, l);
+    if (l[0] * l[0] + l[1] * l[1] < lmin * lmin) return (long)b;
+  }
+  return -1;
+}
+
+long vx__solver_short_bond(const vx_solver *s, const vx_network *net)
+{
+  double lmin = s->opt.stop_bond_length, l[2];
+  size_t b;
+  if (!(lmin > 0)) return -1;
+  for (b = 0; b < net->nb; b++) {
+    if (s->short_skip_on && b < s->short_skip_cap && s->short_skip[b]) continue;
     vx__bond_vector(net, (int)b, l);
     if (l[0] * l[0] + l[1] * l[1] < lmin * lmin) return (long)b;
   }
@@ -279,11 +293,28 @@ vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
   {
     /* the early stop on short bonds applies to bonds that become short in
      * this relaxation; one already short on entry (that the topology step
-     * could not merge) must not stop every relaxation */
-    double keep = s->opt.stop_bond_length;
-    if (keep > 0 && vx__short_bond(net, keep) >= 0) s->opt.stop_bond_length = 0;
+     * could not merge) must not stop every relaxation, but it must not
+     * disable the stop for the others either: a second bond collapsing in
+     * the same relaxation has no minimum at finite length */
+    double lmin = s->opt.stop_bond_length;
+    s->short_skip_on = 0;
+    if (lmin > 0 && vx__short_bond(net, lmin) >= 0) {
+      size_t b;
+      if (net->nb > s->short_skip_cap) {
+        unsigned char *f = vx__realloc_array(s->short_skip, net->nb, 1);
+        if (!f) return vx__fail(VX_ERR_NOMEM, "out of memory for the short-bond flags");
+        s->short_skip = f;
+        s->short_skip_cap = net->nb;
+      }
+      for (b = 0; b < net->nb; b++) {
+        double l[2];
+        vx__bond_vector(net, (int)b, l);
+        s->short_skip[b] = l[0] * l[0] + l[1] * l[1] < lmin * lmin;
+      }
+      s->short_skip_on = 1;
+    }
     r = vx__relax_dispatch(s, net, &st);
-    s->opt.stop_bond_length = keep;
+    s->short_skip_on = 0;
   }
   if (r == VX_ERR_NOT_CONVERGED && st.short_bond < 0) vx__collapse_note(net);
   /* keep vertices wrapped (bond vectors unchanged) */

@@ -25,6 +25,12 @@ struct vx_solver {
   double factor_tau;            /* ... and its shift: restores L bitwise after a checkpoint */
   size_t perm_n;
 
+  /* bonds already shorter than stop_bond_length when the relaxation
+   * started (they do not stop it; nb flags, valid while short_skip_on) */
+  unsigned char *short_skip;
+  size_t short_skip_cap;
+  int short_skip_on;
+
   /* work vectors, 2 nv each, grown on demand */
   size_t work_n;
   double *g, *p, *x0, *xbest, *gtmp, *v, *r, *z, *q;
@@ -39,6 +45,11 @@ unsigned long long vx__topology_hash(const vx_network *net);
 
 /* Index of a bond shorter than lmin (-1 if none or lmin <= 0). */
 long vx__short_bond(const vx_network *net, double lmin);
+
+/* The early stop of a relaxation: a bond shorter than stop_bond_length
+ * that was not already that short when the relaxation started (-1 if
+ * none or the stop is off). */
+long vx__solver_short_bond(const vx_solver *s, const vx_network *net);
 
 /* Minimum cell area, to reject steps that invert a cell. */
 double vx__min_cell_area(const vx_network *net, size_t *which);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "vertex/topology.h"
 
 /* A network perturbed by random i.i.d. tensions N(0.12, 0.03^2)
  * (DeltaLambda/Lambda0 = 0.25, one of the paper's Fig. 5 values).
@@ -240,8 +241,46 @@ static void test_collapse(void)
   vx_network_destroy(net);
 }
 
+/* A bond already shorter than stop_bond_length on entry (one the topology
+ * step could not merge) must not disable the early stop for a second bond
+ * that collapses in the same relaxation: before the fix the stop was
+ * switched off for the whole call and Newton ran to its iteration limit
+ * with that bond at ~1e-12 (seen at 10^4 cells in examples/speed). */
+static void test_second_collapse(void)
+{
+  const double lstop = 0.01;
+  vx_network *net;
+  vx_solver_options o;
+  vx_solver *s;
+  vx_relax_stats st;
+  vx_status r;
+  int m;
+  for (m = 0; m < 2; m++) {
+    vx_network_create_hexagonal(&net, 6, 6, NULL);
+    VXT_STATUS(vx_network_set_bond_length(net, 0, 0.5 * lstop), VX_OK, "bond 0 short on entry");
+    vx_network_set_tension(net, 40, 0.6); /* bond 40 collapses */
+    vx_solver_options_init(&o);
+    o.method = m ? VX_METHOD_FIRE : VX_METHOD_NEWTON;
+    o.stop_bond_length = lstop;
+    vx_solver_create(&s, &o);
+    r = vx_solver_relax(s, net, &st);
+    VXT_STATUS(r, VX_ERR_NOT_CONVERGED, m ? "FIRE: the collapsing bond stops the relaxation"
+                                          : "Newton: the collapsing bond stops the relaxation");
+    VXT_CHECK(st.short_bond == 40, "%s: stopped by bond %ld (expected 40, not the bond short "
+                                   "on entry)", vx_method_name(o.method), st.short_bond);
+    /* one step may jump well below the threshold; without the stop the
+     * bond ends at ~1e-12 */
+    VXT_CHECK(vx_network_bond(net, 40, NULL, NULL, NULL) > 1e-6,
+              "%s: stopped before the collapse, bond 40 length %.3g > 1e-6",
+              vx_method_name(o.method), vx_network_bond(net, 40, NULL, NULL, NULL));
+    vx_solver_destroy(s);
+    vx_network_destroy(net);
+  }
+}
+
 int main(void)
 {
+  test_second_collapse();
   test_collapse();
   test_quadratic();
   test_30x30();
