@@ -141,6 +141,7 @@ void vx_protocol_destroy(vx_protocol *p)
   if (p->rng) gsl_rng_free(p->rng);
   vx_solver_destroy(p->solver);
   vx_network_destroy(p->snapshot);
+  vx__free(p->lam_saved);
   vx__free(p);
 }
 
@@ -511,8 +512,13 @@ vx_status vx_protocol_step(vx_protocol *p)
   vx_network_clear_events(p->net);
   /* the tensions before the OU update: a failed step restores them too, so
    * that the network it leaves is the last balanced state */
-  lam_before = vx__malloc_array(p->net->nb ? p->net->nb : 1, sizeof(double));
-  if (!lam_before) return vx__fail(VX_ERR_NOMEM, "out of memory saving the tensions");
+  if (p->net->nb > p->lam_cap || !p->lam_saved) {
+    double *q = vx__realloc_array(p->lam_saved, p->net->nb ? p->net->nb : 1, sizeof(double));
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory saving the tensions");
+    p->lam_saved = q;
+    p->lam_cap = p->net->nb ? p->net->nb : 1;
+  }
+  lam_before = p->lam_saved;
   memcpy(lam_before, p->net->tension, p->net->nb * sizeof(double));
   t0 = vx__now();
   vx__ou_step(p, dt);
@@ -523,7 +529,6 @@ vx_status vx_protocol_step(vx_protocol *p)
   p->snapshot = NULL;
   if ((st = vx_network_clone(&p->snapshot, p->net)) != VX_OK) {
     memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-    vx__free(lam_before);
     return st;
   }
   mark.rho = p->rho;
@@ -549,8 +554,7 @@ vx_status vx_protocol_step(vx_protocol *p)
       vx_status cs = vx_network_clone(&p->snapshot, p->net);
       if (cs != VX_OK) {
         memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-        vx__free(lam_before);
-        return cs;
+            return cs;
       }
     }
   }
@@ -559,7 +563,6 @@ vx_status vx_protocol_step(vx_protocol *p)
     snprintf(msg, sizeof msg, "%s", vx_last_error());
     vx__swap_networks(p->net, p->snapshot);
     memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-    vx__free(lam_before);
     p->rho = mark.rho;
     p->gamma = mark.gamma;
     p->counts = mark.counts;
@@ -567,7 +570,6 @@ vx_status vx_protocol_step(vx_protocol *p)
                         "balanced state): %s",
                     p->time, n, msg);
   }
-  vx__free(lam_before);
   p->last_substeps = n;
   p->step++;
   p->time = p->t_origin + (double)p->step * dt;

@@ -21,6 +21,10 @@ struct vx_protocol {
   vx_network *net; /* borrowed */
   vx_solver *solver;
   gsl_rng *rng;
+  /* the tensions before this step's OU update, restored if the step fails
+   * (kept between steps: no allocation per step once grown) */
+  double *lam_saved;
+  size_t lam_cap;
   double lambda0, delta_lambda;
 
   /* box protocol */
