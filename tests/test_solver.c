@@ -245,7 +245,7 @@ static void test_collapse(void)
  * step could not merge) must not disable the early stop for a second bond
  * that collapses in the same relaxation: before the fix the stop was
  * switched off for the whole call and Newton ran to its iteration limit
- * with that bond at ~1e-12 (seen at 10^4 cells in examples/speed). */
+ * with that bond at ~1e-12 (seen in a 30x30 protocol step of examples/speed). */
 static void test_second_collapse(void)
 {
   const double lstop = 0.01;
