@@ -116,21 +116,10 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
       fprintf(stderr, "%s: vx_protocol_create: %s\n", who, vx_last_error());
       goto done;
     }
-    while (vx_protocol_time(pr) < p->prepare - 0.5 * p->dt) {
-      double chunk = p->prepare - vx_protocol_time(pr);
-      if (chunk > 1.0) chunk = 1.0;
-      if (vx_protocol_advance(pr, chunk) != VX_OK) {
-        fprintf(stderr, "%s: note: protocol failed in the preparation at t = %g (recorded as "
-                        "a failed run): %s\n",
-                who, vx_protocol_time(pr), vx_last_error());
-        steady_failed(task->result, steady_result_size(&p->so), -vx_protocol_time(pr));
-        rc = 0;
-        goto done;
-      }
-      fig_task_progress(task, vx_protocol_time(pr), total);
+    if (steady_prepare(pr, task, who, p->prepare, p->dt, total, &p->so)) {
+      rc = 0; /* a failed run, recorded */
+      goto done;
     }
-    if (task->checkpoint && vx_protocol_save(pr, task->checkpoint) != VX_OK)
-      fprintf(stderr, "%s: prepared state not saved (continuing): %s\n", who, vx_last_error());
   }
   rc = steady_measure(pr, net, p->rate[ir] != 0 ? VX_BOX_PURE_SHEAR : VX_BOX_FIXED, p->rate[ir],
                       &p->so, task, task->checkpoint, p->prepare, total, who, task->result);

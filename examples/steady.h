@@ -348,6 +348,31 @@ static inline void steady_failed(double *out, int n, double t)
   out[SS_T_PLATEAU] = t;
 }
 
+/* Run the fixed-box preparation of `pr` up to t_prepare in chunks of
+ * 1 tau (progress to `task` out of t_total), then save the prepared state
+ * to the task's checkpoint. Returns 0 when prepared, 1 when the protocol
+ * failed (recorded with steady_failed in task->result, note on stderr). */
+static inline int steady_prepare(vx_protocol *pr, fig_task *task, const char *who,
+                                 double t_prepare, double dt, double t_total,
+                                 const steady_options *so)
+{
+  while (vx_protocol_time(pr) < t_prepare - 0.5 * dt) {
+    double chunk = t_prepare - vx_protocol_time(pr);
+    if (chunk > 1.0) chunk = 1.0;
+    if (vx_protocol_advance(pr, chunk) != VX_OK) {
+      fprintf(stderr, "%s: note: protocol failed in the preparation at t = %g (recorded as "
+                      "a failed run): %s\n",
+              who, vx_protocol_time(pr), vx_last_error());
+      steady_failed(task->result, steady_result_size(so), -vx_protocol_time(pr));
+      return 1;
+    }
+    fig_task_progress(task, vx_protocol_time(pr), t_total);
+  }
+  if (task->checkpoint && vx_protocol_save(pr, task->checkpoint) != VX_OK)
+    fprintf(stderr, "%s: prepared state not saved (continuing): %s\n", who, vx_last_error());
+  return 0;
+}
+
 /* Shear the prepared protocol `pr` (network `net`) at `rate` in `mode`
  * from now on, until the plateau and t_avg after it, and write
  * steady_result_size(o) values to `out`. `ckpt` (may be NULL) is the
