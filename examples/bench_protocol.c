@@ -50,7 +50,10 @@ static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const v
 
 int main(int argc, char **argv)
 {
-  int n = 30, i, lagged = 1;
+  int n = 30, i, lagged = 1, reuse = 0;
+  vx_ordering ordering = VX_ORDERING_AMD;
+  double tol = 0, noise = 0.06;
+  int frozen = 0;
   double tau = 100, shear = 0, t0, wall, tt, tb, ts, tp, to;
   unsigned long seed = 1;
   vx_network *net;
@@ -65,8 +68,14 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--shear") && i + 1 < argc) shear = atof(argv[++i]);
     else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoul(argv[++i], NULL, 10);
     else if (!strcmp(argv[i], "--no-lagged")) lagged = 0;
+    else if (!strcmp(argv[i], "--reuse-ordering")) reuse = 1;
+    else if (!strcmp(argv[i], "--metis")) ordering = VX_ORDERING_METIS;
+    else if (!strcmp(argv[i], "--tol") && i + 1 < argc) tol = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--noise") && i + 1 < argc) noise = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--frozen")) frozen = 1;
     else {
-      printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged]\n", argv[0]);
+      printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged] "
+             "[--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] [--frozen]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -77,6 +86,11 @@ int main(int argc, char **argv)
   vx_protocol_options_init(&o);
   o.seed = seed;
   o.solver.lagged_factor = lagged;
+  o.solver.reuse_ordering = reuse;
+  o.solver.ordering = ordering;
+  if (tol > 0) o.solver.force_tolerance = tol;
+  o.delta_lambda = noise;
+  o.topology = !frozen;
   if (vx_protocol_create(&p, net, &o) != VX_OK) {
     fprintf(stderr, "%s\n", vx_last_error());
     return 1;
@@ -84,9 +98,12 @@ int main(int argc, char **argv)
   if (shear > 0) vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, shear);
   memset(&tot, 0, sizeof tot);
   vx_protocol_set_observer(p, count, &tot);
-  printf("# libvertex %s bench_protocol: %dx%d, DeltaLambda 0.06, dt %g, %g tau, shear %g, "
-         "seed %lu, lagged factor %d\n",
-         vx_version(), n, n, o.dt, tau, shear, seed, lagged);
+  printf("# libvertex %s bench_protocol: %dx%d, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
+         "seed %lu, lagged factor %d, ordering %s%s, tolerance %g\n",
+         vx_version(), n, n, noise, frozen ? " (topology frozen)" : "", o.dt, tau, shear, seed,
+         lagged,
+         ordering == VX_ORDERING_METIS ? "METIS" : "AMD", reuse ? " (reused)" : "",
+         o.solver.force_tolerance);
   t0 = now();
   for (i = 0; i < (int)(tau + 0.5); i++) {
     st = vx_protocol_advance(p, 1.0);

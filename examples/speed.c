@@ -148,6 +148,31 @@ static double distance(const vx_network *a, const vx_network *b)
   return d;
 }
 
+/* A protocol on an NxN network in the stationary state of the tension
+ * noise: the hexagonal start is first driven by a protocol with a short
+ * correlation time (tau = 0.25, DeltaLambda 0.06, dt 0.025, T1s) for 2 of
+ * its tau (20 steps; the tension variance reaches 1 - e^-4 = 98% of the
+ * stationary one, each step changes a tension by ~0.026), which
+ * decorrelates the tensions from the ordered start without a jump that
+ * force balance could not follow; the returned protocol (options o,
+ * tau = 1) continues from there. */
+static vx_protocol *stationary_protocol(int n, unsigned long seed, const vx_protocol_options *o,
+                                        vx_network **net)
+{
+  vx_protocol *p;
+  vx_protocol_options fast;
+  if (vx_network_create_hexagonal(net, n, n, NULL) != VX_OK) return fail("create"), NULL;
+  vx_protocol_options_init(&fast);
+  fast.tau = 0.25;
+  fast.dt = 0.025;
+  fast.seed = seed;
+  if (vx_protocol_create(&p, *net, &fast) != VX_OK) return fail("vx_protocol_create"), NULL;
+  if (vx_protocol_advance(p, 0.5) != VX_OK) return fail("stationary preparation"), NULL;
+  vx_protocol_destroy(p);
+  if (vx_protocol_create(&p, *net, o) != VX_OK) return fail("vx_protocol_create"), NULL;
+  return p;
+}
+
 /* ------------------------------------------------- 1. force balance --- */
 
 typedef struct {
@@ -155,7 +180,57 @@ typedef struct {
   unsigned tol_mask_large; /* tolerances run at the largest size (bit k: tols[k]) */
   int gsl_cap_large;       /* iteration cap of BFGS/CG at the largest size (0: none) */
   int repeat;              /* runs per measurement on sizes <= 30 (the minimum is kept) */
+  int fire_cap_disordered; /* iteration cap of FIRE/FIRE2 on the disordered start at the
+                              largest size (0: none); a capped run gives a lower bound */
 } relax_scale;
+
+/* The two starts of part 1. */
+typedef enum { START_HEXAGONS = 0, START_DISORDERED = 1 } start_kind;
+
+/* The disordered start: NxN hexagons brought to the stationary state of
+ * the paper's noise (DeltaLambda = 0.06, T1s; stationary_protocol), force
+ * balanced, then every vertex displaced by N(0, sigma^2) per coordinate
+ * with sigma = min(0.01, 0.1 x its shortest bond) [sqrt(A0)]. The balanced
+ * state stays the minimum (no bond can flip); the displacement excites
+ * every mode, the soft ones of the disordered network included. (One OU
+ * update of the tensions, the perturbation of a protocol step, is not
+ * used: at fixed topology it often has no minimum, a bond near the T1
+ * threshold collapses; examples/bench_relax --perturb ou shows it.) */
+static vx_network *disordered(int n, unsigned long long seed)
+{
+  vx_protocol_options o;
+  vx_protocol *p;
+  vx_network *net = NULL;
+  rng_t r = {seed};
+  size_t nv, b, v, m, k;
+  double *xy, *lmin;
+  vx_protocol_options_init(&o);
+  if (!(p = stationary_protocol(n, (unsigned long)seed, &o, &net))) return NULL;
+  vx_protocol_destroy(p);
+  nv = vx_network_vertex_count(net);
+  xy = malloc(2 * nv * sizeof *xy);
+  lmin = malloc(nv * sizeof *lmin);
+  if (!xy || !lmin) return free(xy), free(lmin), fail("out of memory"), NULL;
+  for (v = 0; v < nv; v++) lmin[v] = 0.1;
+  for (b = 0; b < vx_network_bond_count(net); b++) {
+    double l = 0.1 * vx_network_bond(net, b, &m, &k, NULL);
+    if (l < lmin[m]) lmin[m] = l;
+    if (l < lmin[k]) lmin[k] = l;
+  }
+  vx_network_get_positions(net, xy);
+  for (v = 0; v < nv; v++) {
+    xy[2 * v] += lmin[v] * normal01(&r);
+    xy[2 * v + 1] += lmin[v] * normal01(&r);
+  }
+  if (vx_network_set_positions(net, xy) != VX_OK) {
+    fail("displacement");
+    vx_network_destroy(net);
+    net = NULL;
+  }
+  free(xy);
+  free(lmin);
+  return net;
+}
 
 /* Relax a clone of `start`; returns the wall time, fills stats and the
  * result (caller destroys). */
@@ -186,14 +261,16 @@ typedef struct {
   int ok[NMETH][NTOL];
 } relax_result;
 
-static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res)
+static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res,
+                     start_kind kind)
 {
-  fig_tsv *t = fig_tsv_open(a, "speed_relax.tsv",
+  fig_tsv *t = fig_tsv_open(a, kind == START_HEXAGONS ? "speed_relax.tsv"
+                                                      : "speed_relax_disordered.tsv",
                             "force balance: wall time to max force < tol per method, and the "
                             "error of the result against a Newton minimum at 1e-13");
   int k, m, j;
   if (!t) return -1;
-  {
+  if (kind == START_HEXAGONS) {
     /* the sizes, for examples/plots/speed.gp */
     char path[1100];
     FILE *f;
@@ -204,8 +281,16 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
     fprintf(f, "\"\n");
     if (fclose(f) != 0) return fprintf(stderr, "speed: cannot write %s\n", path), -1;
   }
-  fig_tsv_param(t, "start", "NxN regular hexagons, i.i.d. tensions N(0.12, 0.03^2), seed %lu",
-                a->seed);
+  if (kind == START_HEXAGONS)
+    fig_tsv_param(t, "start", "NxN regular hexagons, i.i.d. tensions N(0.12, 0.03^2), seed %lu",
+                  a->seed);
+  else
+    fig_tsv_param(t, "start",
+                  "NxN hexagons brought to the stationary state of DeltaLambda 0.06 with T1s "
+                  "(20 steps of 0.025 at tau 0.25), force balanced, then random vertex "
+                  "displacements N(0, min(0.01, 0.1 l_min)^2); seed %lu; FIRE/FIRE2 capped at "
+                  "%d steps on the largest size",
+                  a->seed, rs->fire_cap_disordered);
   fig_tsv_param(t, "timing",
                 "fresh solver per run (creation and Newton's analysis included); sizes <= 30: "
                 "the minimum of %d runs",
@@ -215,7 +300,9 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
                   "dW[K A0^2]", "dR[sqrt(A0)]", NULL);
   for (k = 0; k < rs->nsizes; k++) {
     int n = rs->sizes[k], large = k == rs->nsizes - 1 && rs->nsizes > 1;
-    vx_network *start = noisy(n, n, 0.03, a->seed + 1000u * (unsigned)n), *ref = NULL;
+    unsigned long long sd = a->seed + 1000u * (unsigned)n;
+    vx_network *start = kind == START_HEXAGONS ? noisy(n, n, 0.03, sd) : disordered(n, sd),
+               *ref = NULL;
     vx_relax_stats st;
     vx_status status;
     double W_ref, cpu;
@@ -223,8 +310,10 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
     relax_once(start, VX_METHOD_NEWTON, 1e-13, 0, &ref, &st, &status, &cpu);
     if (!ref || status != VX_OK) return fail("reference minimum at 1e-13");
     W_ref = st.energy;
-    printf("force balance %dx%d (%zu cells): reference W = %.15g (f_max %.1e)\n", n, n,
-           vx_network_cell_count(start), W_ref, st.max_force);
+    printf("force balance, %s start, %dx%d (%zu cells, start f_max %.2e): reference W = %.15g "
+           "(f_max %.1e)\n",
+           kind == START_HEXAGONS ? "hexagonal" : "disordered", n, n,
+           vx_network_cell_count(start), vx_network_max_force(start), W_ref, st.max_force);
     for (j = 0; j < NTOL; j++) {
       if (large && !(rs->tol_mask_large & (1u << j))) {
         for (m = 0; m < NMETH; m++) res[k].time[m][j] = NAN;
@@ -235,6 +324,9 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
         int cap = (methods[m] == VX_METHOD_BFGS || methods[m] == VX_METHOD_CG) && large
                       ? rs->gsl_cap_large
                       : 0;
+        if (kind == START_DISORDERED && large &&
+            (methods[m] == VX_METHOD_FIRE || methods[m] == VX_METHOD_FIRE2))
+          cap = rs->fire_cap_disordered;
         double sec = relax_once(start, methods[m], tols[j], cap, &out, &st, &status, &cpu);
         double dW, dR;
         int rep;
@@ -552,31 +644,6 @@ static int measure_steps(vx_protocol *p, int warm, int meas, int split, step_cos
   return 0;
 }
 
-/* A protocol on an NxN network in the stationary state of the tension
- * noise: the hexagonal start is first driven by a protocol with a short
- * correlation time (tau = 0.25, DeltaLambda 0.06, dt 0.025, T1s) for 2 of
- * its tau (20 steps; the tension variance reaches 1 - e^-4 = 98% of the
- * stationary one, each step changes a tension by ~0.026), which
- * decorrelates the tensions from the ordered start without a jump that
- * force balance could not follow; the returned protocol (options o,
- * tau = 1) continues from there. */
-static vx_protocol *stationary_protocol(int n, unsigned long seed, const vx_protocol_options *o,
-                                        vx_network **net)
-{
-  vx_protocol *p;
-  vx_protocol_options fast;
-  if (vx_network_create_hexagonal(net, n, n, NULL) != VX_OK) return fail("create"), NULL;
-  vx_protocol_options_init(&fast);
-  fast.tau = 0.25;
-  fast.dt = 0.025;
-  fast.seed = seed;
-  if (vx_protocol_create(&p, *net, &fast) != VX_OK) return fail("vx_protocol_create"), NULL;
-  if (vx_protocol_advance(p, 0.5) != VX_OK) return fail("stationary preparation"), NULL;
-  vx_protocol_destroy(p);
-  if (vx_protocol_create(&p, *net, o) != VX_OK) return fail("vx_protocol_create"), NULL;
-  return p;
-}
-
 typedef struct {
   int sizes[8], nsizes, warm, meas;
 } scaling_scale;
@@ -762,7 +829,7 @@ int main(int argc, char **argv)
   relax_scale rs;
   proto_scale ps;
   scaling_scale sc;
-  relax_result rres[3];
+  relax_result rres[2][3];
   proto_result pr = {INFINITY, INFINITY, INFINITY, NAN, INFINITY, INFINITY, NAN, INFINITY,
                      INFINITY};
   variant vars[24];
@@ -790,7 +857,7 @@ int main(int argc, char **argv)
   vars[nv++] = (variant){"newton tol 1e-8", VX_DYNAMICS_QUASISTATIC, 0.01, 1e-8, 0, 0};
   vars[nv++] = (variant){"newton tol 1e-10", VX_DYNAMICS_QUASISTATIC, 0.01, 1e-10, 0, 0};
   if (a.scale == FIG_SMOKE) {
-    rs = (relax_scale){{6, 10, 0}, 2, 0x1f, 0, 1};
+    rs = (relax_scale){{6, 10, 0}, 2, 0x1f, 0, 1, 0};
     ps = (proto_scale){6, 12, 0.3, 0.2, 0.2, 0.1};
     sc = (scaling_scale){{8, 10, 14}, 3, 2, 3};
     vars[nv++] = (variant){"overdamped xi 1e-2", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-2, 0.1};
@@ -798,14 +865,14 @@ int main(int argc, char **argv)
                            2.0};
   } else {
     if (a.scale == FIG_QUICK) {
-      rs = (relax_scale){{10, 30, 100}, 3, (1u << 1) | (1u << 3), 500, 3};
+      rs = (relax_scale){{10, 30, 100}, 3, (1u << 1) | (1u << 3), 500, 3, 30000};
       ps = (proto_scale){10, 40, 5, 2, 0.2, 0.1};
       /* 10^4 cells (100x100) only at paper scale: its preparation alone
        * takes minutes (a T1 in nearly every relaxation, each a new analysis
        * and factorization of 40,000 dofs) */
       sc = (scaling_scale){{10, 20, 32, 50, 70, 0}, 5, 2, 4};
     } else {
-      rs = (relax_scale){{10, 30, 100}, 3, 0x1f, 20000, 5};
+      rs = (relax_scale){{10, 30, 100}, 3, 0x1f, 20000, 5, 300000};
       ps = (proto_scale){10, 40, 50, 6, 0.2, 0.1};
       sc = (scaling_scale){{10, 20, 32, 50, 70, 100}, 6, 20, 50};
     }
@@ -834,8 +901,11 @@ int main(int argc, char **argv)
   }
   for (k = 0; k < 3; k++)
     for (m = 0; m < NMETH; m++)
-      for (nv_dummy = 0; nv_dummy < NTOL; nv_dummy++) rres[k].time[m][nv_dummy] = NAN;
-  if ((pm & 1) && run_relax(&a, &rs, rres) != 0) return fig_finish(&a, 1);
+      for (nv_dummy = 0; nv_dummy < NTOL; nv_dummy++)
+        rres[0][k].time[m][nv_dummy] = rres[1][k].time[m][nv_dummy] = NAN;
+  if ((pm & 1) && (run_relax(&a, &rs, rres[0], START_HEXAGONS) != 0 ||
+                   run_relax(&a, &rs, rres[1], START_DISORDERED) != 0))
+    return fig_finish(&a, 1);
   if ((pm & 2) && run_protocol(&a, &ps, vars, nv, &pr) != 0) return fig_finish(&a, 1);
   if ((pm & 4) && run_scaling(&a, &sc, &expo) != 0) return fig_finish(&a, 1);
   if ((pm & 8) && run_features(&a, a.scale == FIG_SMOKE ? 8 : 30, a.scale == FIG_SMOKE ? 2 : 5,
@@ -847,27 +917,40 @@ int main(int argc, char **argv)
   if (!t) return fig_finish(&a, 1);
   fig_tsv_columns(t, "target[name]", "measured[1]", "goal[1]", "met[1]", NULL);
   printf("\ntargets (ratios in this run; wall time, and CPU time in brackets):\n");
-  for (k = 1; k < rs.nsizes; k++) {
-    /* Newton to 1e-10 against the best of the others that reached it */
-    double best = INFINITY, bestc = INFINITY, ratio, ratioc;
-    int n = rs.sizes[k];
-    double goal = n >= 100 ? 50 : 20;
-    if (isnan(rres[k].time[0][3])) continue;
-    for (m = 1; m < NMETH; m++)
-      if (rres[k].ok[m][3]) {
-        if (rres[k].time[m][3] < best) best = rres[k].time[m][3];
-        if (rres[k].cpu[m][3] < bestc) bestc = rres[k].cpu[m][3];
+  for (nv_dummy = 0; nv_dummy < 2; nv_dummy++)
+    for (k = 1; k < rs.nsizes; k++) {
+      /* Newton to 1e-10 against the best of the others that reached it;
+       * when none did (capped FIRE), the fastest capped run bounds the
+       * ratio from below */
+      const relax_result *rr = &rres[nv_dummy][k];
+      const char *sfx = nv_dummy ? "_disordered" : "";
+      double best = INFINITY, bestc = INFINITY, lb = INFINITY, lbc = INFINITY, ratio, ratioc;
+      int n = rs.sizes[k], bound;
+      double goal = n >= 100 ? 50 : 20;
+      if (isnan(rr->time[0][3])) continue;
+      for (m = 1; m < NMETH; m++) {
+        if (isnan(rr->time[m][3])) continue;
+        if (rr->ok[m][3]) {
+          if (rr->time[m][3] < best) best = rr->time[m][3];
+          if (rr->cpu[m][3] < bestc) bestc = rr->cpu[m][3];
+        } else if (methods[m] == VX_METHOD_FIRE || methods[m] == VX_METHOD_FIRE2) {
+          if (rr->time[m][3] < lb) lb = rr->time[m][3];
+          if (rr->cpu[m][3] < lbc) lbc = rr->cpu[m][3];
+        }
       }
-    ratio = best / rres[k].time[0][3];
-    ratioc = bestc / rres[k].cpu[0][3];
-    fprintf(fig_tsv_file(t), "newton_vs_best_other_1e-10_%dx%d_wall\t%.4g\t%g\t%d\n", n, n,
-            ratio, goal, ratio >= goal);
-    fprintf(fig_tsv_file(t), "newton_vs_best_other_1e-10_%dx%d_cpu\t%.4g\t%g\t%d\n", n, n,
-            ratioc, goal, ratioc >= goal);
-    printf("  %dx%d: Newton to 1e-10 is %.1fx (%.1fx) faster than the best of "
-           "FIRE/FIRE2/BFGS/CG that reached it (goal %gx)\n",
-           n, n, ratio, ratioc, goal);
-  }
+      bound = !isfinite(best) && isfinite(lb);
+      ratio = (bound ? lb : best) / rr->time[0][3];
+      ratioc = (bound ? lbc : bestc) / rr->cpu[0][3];
+      fprintf(fig_tsv_file(t), "newton_vs_best_other_1e-10_%dx%d%s%s_wall\t%.4g\t%g\t%d\n", n,
+              n, sfx, bound ? "_lower_bound" : "", ratio, goal, ratio >= goal);
+      fprintf(fig_tsv_file(t), "newton_vs_best_other_1e-10_%dx%d%s%s_cpu\t%.4g\t%g\t%d\n", n, n,
+              sfx, bound ? "_lower_bound" : "", ratioc, goal, ratioc >= goal);
+      printf("  %s start, %dx%d: Newton to 1e-10 is %s%.1fx (%s%.1fx) faster than the best of "
+             "FIRE/FIRE2/BFGS/CG %s (goal %gx)\n",
+             nv_dummy ? "disordered" : "hexagonal", n, n, bound ? ">= " : "", ratio,
+             bound ? ">= " : "", ratioc,
+             bound ? "(none reached it within its cap: a lower bound)" : "that reached it", goal);
+    }
   if (pm & 2) {
     int have = isfinite(pr.best_od) && isfinite(pr.best_newton);
     double ratio = have ? pr.best_od / pr.best_newton : pr.od_best_err_time / pr.best_newton;

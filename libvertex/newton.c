@@ -14,6 +14,7 @@
 #define VX_NEWTON_SHIFT_RESTART 1e-3
 /* Above this shift (relative to mean(H_ii)) Newton falls back to FIRE. */
 #define VX_NEWTON_SHIFT_MAX 1e6
+#define VX_NEWTON_LM_FLOOR 1e-6     /* smallest grown LM shift / mean(H_ii) */
 #define VX_NEWTON_ARMIJO 1e-4       /* Armijo constant c1 */
 #define VX_NEWTON_STEP_CAP 0.5      /* max vertex displacement / mean bond length */
 #define VX_NEWTON_ROUNDOFF 1e3      /* |predicted dW| < this eps |W|: round-off regime */
@@ -218,16 +219,37 @@ static double vx__mean_bond(const vx_network *net)
 }
 
 /* Largest alpha <= 1 such that alpha p moves no vertex by more than
- * frac times the mean bond length. The cap is global, not per bond: a
- * per-bond cap would let the shortest bond of the network throttle every
- * step, while the line search already rejects steps that invert a cell. */
+ * frac times the mean bond length, and shrinks no bond to less than half
+ * its length. The displacement cap is global, not per bond: a per-bond
+ * displacement cap would let the shortest bond of the network throttle
+ * every step, while the line search already rejects steps that invert a
+ * cell. The bond guard only binds when a step would collapse a bond: a
+ * full Newton step from far away can otherwise carry a short bond through
+ * zero length into another basin (or onto the kink of W at l = 0, where
+ * no step decreases the force), which the quasistatic path never visits. */
 static double vx__step_cap(const vx_network *net, const double *p, double frac)
 {
   double a = 1.0, lim = frac * vx__mean_bond(net);
-  size_t v;
+  size_t v, b;
   for (v = 0; v < net->nv; v++) {
     double d = hypot(p[2 * v], p[2 * v + 1]);
     if (d * a > lim) a = lim / d;
+  }
+  for (b = 0; b < net->nb; b++) {
+    /* |l + t dl|^2 = |l|^2 / 4: dd t^2 + 2 ld t + 3/4 ll = 0 */
+    int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
+    double l[2], dl[2], ll, ld, dd, disc, t;
+    vx__bond_vector(net, (int)b, l);
+    dl[0] = p[2 * n] - p[2 * m];
+    dl[1] = p[2 * n + 1] - p[2 * m + 1];
+    ll = l[0] * l[0] + l[1] * l[1];
+    ld = l[0] * dl[0] + l[1] * dl[1];
+    dd = dl[0] * dl[0] + dl[1] * dl[1];
+    if (!(ll > 0) || ld >= 0) continue; /* zero-length bond, or the step lengthens it */
+    disc = ld * ld - 0.75 * ll * dd;
+    if (disc < 0) continue; /* never reaches half its length */
+    t = 0.75 * ll / (-ld + sqrt(disc)); /* the smaller positive root */
+    if (t < a) a = t;
   }
   return a;
 }
@@ -412,15 +434,18 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
     vx__remove_mean(nv, s->gtmp);
     pd = 0;
-    if (s->opt.lagged_factor && s->factor_ok && s->opt.max_pcg_iterations > 0) {
+    if (s->opt.lagged_factor && s->factor_ok && s->opt.max_pcg_iterations > 0 &&
+        tau <= 4 * s->factor_tau) {
       /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
        * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
        * be smaller than what brings the force below the tolerance, since
-       * the next force is ~ eta f_max */
+       * the next force is ~ eta f_max. The system is shifted by the current
+       * Levenberg-Marquardt tau, as a fresh factorization would be; a
+       * factor made at a much smaller shift is a poor preconditioner for
+       * it, so a grown tau refactors instead. */
       double eta = fmin(0.1, fmax(fmx, VX_NEWTON_FORCING_SAFETY * ftol / fmx));
-      pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma_min, eta, s->opt.max_pcg_iterations, st, &r);
+      pd = vx__newton_pcg(s, nv, s->gtmp, p, tau, eta, s->opt.max_pcg_iterations, st, &r);
       if (pd < 0) return r;
-      if (pd) tau = sigma_min;
     }
     if (!pd) {
       /* factorize H + tau I, growing tau on NOT_POSDEF (solver.md step 2) */
@@ -493,8 +518,24 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
       double act = vx__energy(net) - W;
       double rho = pred != 0 ? act / pred : 1;
-      if (rho > 0.25 && k == 0) tau = fmax(sigma_min, tau / 4);
-      else if (rho < 0.25) tau = fmax(2 * tau, 1e-6 * meandiag);
+      /* a step the line search had to cut by 4 or more is as bad a model
+       * as a low rho: without this, a nearly singular soft mode made the
+       * full step ~2^11 too long in every iteration and Newton crept */
+      if (cap < 0.5 && k == 0) {
+        /* the step cap, not the model, limited the step: a step this
+         * short tells nothing of the model's quality (rho ~ 1). Shift so
+         * that the next step along p is about as long as this one:
+         * |p(tau)| ~ |p| kappa / (kappa + tau) with kappa = p.H.p / p.p,
+         * as a trust-region radius would (the soft modes that made p long
+         * are damped, the direction turns toward the gradient) */
+        double kappa = (-slope - tau * pp) / pp;
+        if (kappa > 0) tau = fmax(tau, kappa * (1 / cap - 1));
+      } else if (rho > 0.25 && k == 0)
+        tau = fmax(sigma_min, tau / 4);
+      else if (k >= 2)
+        tau = fmax(4 * tau, VX_NEWTON_LM_FLOOR * meandiag);
+      else if (rho < 0.25)
+        tau = fmax(2 * tau, VX_NEWTON_LM_FLOOR * meandiag);
     }
     continue;
 

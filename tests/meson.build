@@ -27,8 +27,10 @@ vx_unit_tests = {
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
 }
 
+# tests/data: stored inputs of regression tests (tests/data/README.md)
+vx_test_data_arg = '-DVX_TEST_DATA="' + meson.current_source_dir() / 'data' + '"'
 foreach name, spec : vx_unit_tests
-  exe = executable('test_' + name, spec[0], dependencies: spec[1])
+  exe = executable('test_' + name, spec[0], dependencies: spec[1], c_args: [vx_test_data_arg])
   test(name, exe, suite: 'unit', timeout: spec[2],
     workdir: meson.current_build_dir())
 endforeach

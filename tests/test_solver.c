@@ -278,8 +278,43 @@ static void test_second_collapse(void)
   }
 }
 
+/* Regression (session 3): a disordered network (10x10, 20 protocol steps
+ * at DeltaLambda = 0.06 with T1s, then random vertex displacements of 0.1
+ * of each vertex's shortest bond; made by examples/bench_relax --sizes 10
+ * --protocol 0 --noise 0.06 --seed 28 with the Newton of commit 59faccd).
+ * That Newton's first full step carried a short bond through zero length;
+ * from there every lagged-factor step needed 10-20 halvings of the line
+ * search (the shift tau was reset to sigma_min after each PCG step, and
+ * backtracking did not grow it), and it stopped at f_max 1.8e-7 after 200
+ * iterations and FIRE bursts, where FIRE alone converges. Now the step cap
+ * keeps every bond above half its length and a cut step grows tau. */
+static void test_disordered_start(void)
+{
+  vx_network *a = NULL, *b = NULL;
+  vx_relax_stats st;
+  vx_status r = vx_network_read(&a, VX_TEST_DATA "/newton_creep.vxn");
+  double d;
+  VXT_STATUS(r, VX_OK, "read tests/data/newton_creep.vxn");
+  if (r != VX_OK) return;
+  VXT_STATUS(vx_network_clone(&b, a), VX_OK, "clone");
+  r = relax(a, VX_METHOD_NEWTON, 1e-10, 0, &st);
+  /* a handful of iterations (issue 2, acceptance 4): 6 measured */
+  VXT_CHECK(r == VX_OK && st.iterations <= 20 && !(st.fallbacks & VX_FALLBACK_FIRE),
+            "Newton from a displaced disordered network: %s, f_max %.2e, %d iterations, "
+            "fallbacks 0x%x",
+            vx_status_string(r), st.max_force, st.iterations, (unsigned)st.fallbacks);
+  r = relax(b, VX_METHOD_FIRE, 1e-10, 0, &st);
+  d = distance(a, b);
+  /* the same minimum: both at f < 1e-10, distance bound as in test_30x30 */
+  VXT_CHECK(r == VX_OK && d < 1e-6, "FIRE reaches Newton's minimum: %s, distance %.2e",
+            vx_status_string(r), d);
+  vx_network_destroy(a);
+  vx_network_destroy(b);
+}
+
 int main(void)
 {
+  test_disordered_start();
   test_second_collapse();
   test_collapse();
   test_quadratic();

@@ -267,6 +267,30 @@ def check_fig2(out, tables, log):
 
 # ---------------------------------------------------------------- speed ---
 
+def check_speed_relax(name, r):
+    """One force-balance table of examples/speed (hexagonal or disordered
+    start): every method present, Newton reaches every tolerance and is
+    within its reach of the 1e-13 reference."""
+    e = []
+    im, it, ic, idr = r.col("method"), r.col("tol"), r.col("converged"), r.col("dR")
+    methods = {row[im] for row in r.rows}
+    if methods != {"newton", "fire", "fire2", "bfgs", "cg"}:
+        e.append("speed: %s: methods %s" % (name, sorted(methods)))
+    for row in r.rows:
+        tol, dr = float(row[it]), float(row[idr])
+        if row[im] == "newton":
+            # Newton converges quadratically: it always reaches the tolerance,
+            # and its distance to the minimum is ~ f_max / stiffness, far
+            # below sqrt(tol) (stiffness >= 1e-3 K A0 on these sizes)
+            if row[ic] != "1":
+                e.append("speed: %s: newton did not reach %s" % (name, row[it]))
+            if not dr < max(1e3 * tol, 1e-11):
+                e.append("speed: %s: " % name + "newton at tol %g is %g from the minimum" % (tol, dr))
+        if row[ic] == "1" and tol <= 1e-8 and not dr < 1e-3:
+            e.append("speed: %s: " % name + "%s converged to %g but is %g from the minimum" % (row[im], tol, dr))
+    return e
+
+
 def check_speed(out, tables, log):
     """examples/speed: every method and size present, Newton converges at
     every tolerance and its result is within the tolerance's reach of the
@@ -279,23 +303,11 @@ def check_speed(out, tables, log):
             e.append("speed: %s missing" % f)
     if e:
         return e
-    r = tables["speed_relax.tsv"]
-    im, it, ic, idr = r.col("method"), r.col("tol"), r.col("converged"), r.col("dR")
-    methods = {row[im] for row in r.rows}
-    if methods != {"newton", "fire", "fire2", "bfgs", "cg"}:
-        e.append("speed: methods %s" % sorted(methods))
-    for row in r.rows:
-        tol, dr = float(row[it]), float(row[idr])
-        if row[im] == "newton":
-            # Newton converges quadratically: it always reaches the tolerance,
-            # and its distance to the minimum is ~ f_max / stiffness, far
-            # below sqrt(tol) (stiffness >= 1e-3 K A0 on these sizes)
-            if row[ic] != "1":
-                e.append("speed: newton did not reach %s" % row[it])
-            if not dr < max(1e3 * tol, 1e-11):
-                e.append("speed: newton at tol %g is %g from the minimum" % (tol, dr))
-        if row[ic] == "1" and tol <= 1e-8 and not dr < 1e-3:
-            e.append("speed: %s converged to %g but is %g from the minimum" % (row[im], tol, dr))
+    if "speed_relax_disordered.tsv" not in tables:
+        e.append("speed: speed_relax_disordered.tsv missing")
+        return e
+    for name in ("speed_relax.tsv", "speed_relax_disordered.tsv"):
+        e += check_speed_relax(name, tables[name])
     p = tables["speed_protocol.tsv"]
     dyn = {row[p.col("dynamics")] for row in p.rows}
     if not {"quasistatic", "overdamped"} <= dyn:
