@@ -117,7 +117,7 @@ static vx_status vx__uniform(const vx__rng *r, double *u)
  * Box-Muller transform; no random number is used when delta_lambda = 0. */
 static vx_status vx__new_tension(const vx__rng *r, const vx_topology_options *o, double *t)
 {
-  double u1, u2;
+  double u1 = 0, u2 = 0; /* set by vx__uniform; initialised for -O3's flow analysis */
   vx_status st;
   if (o->delta_lambda == 0) {
     *t = o->lambda0;
@@ -910,7 +910,7 @@ static vx_status vx__try_split(vx_network **work, int v, const vx_topology_optio
   for (i0 = 0; i0 < r.d; i0++)
     for (i2 = i0 + 2; i2 + 2 <= i0 + r.d && i2 < r.d; i2++) {
       vx_network *t = NULL;
-      int bn, vb;
+      int bn = -1, vb = -1; /* set by vx__op_split on success */
       double sep = 0;
       if ((st = vx_network_clone(&t, w)) != VX_OK) goto fail;
       st = vx__op_split(t, &r, v, i0, i2, o->l_new, tension, &bn, &vb);
@@ -1509,7 +1509,7 @@ static vx_status vx__stage_divisions(vx_network **work, size_t ndiv, const vx_to
   for (i = 0; i < ndiv; i++) {
     int attempt, ok = 0;
     for (attempt = 0; attempt < VX_DIVISION_ATTEMPTS && !ok; attempt++) {
-      double uc, ua, tension;
+      double uc = 0, ua = 0, tension = 0; /* set by the draws below */
       size_t c;
       if ((st = vx__uniform(rng, &uc)) != VX_OK || (st = vx__uniform(rng, &ua)) != VX_OK ||
           (st = vx__new_tension(rng, o, &tension)) != VX_OK)
