@@ -4,7 +4,8 @@
 # On a fresh Debian 12 machine (as root) it first installs the Debian
 # packages that are missing, then
 #   1. builds build-main/ (buildtype=release),
-#   2. runs the benchmark build-main/examples/bench_relax if it was built,
+#   2. runs the benchmark build-main/examples/bench_relax if it was built
+#      (hexagonal and disordered starts),
 #   3. runs every figure program build-main/examples/fig* at quick scale:
 #      `fig... --scale quick --out figures/`,
 #   4. writes figures/index.md: what was run, its exit status, the files it
@@ -79,6 +80,10 @@ run() {
 bench=$build/examples/bench_relax
 if [ -x "$bench" ]; then
   run bench_relax "$bench"
+  # the same comparison on the disordered networks simulations live in
+  # (the paper's DeltaLambda = 0.06, displaced from their minimum;
+  # docs/performance.md section 1)
+  run bench_relax_disordered "$bench" --sizes 30 --protocol 0 --noise 0.06
 else
   echo "== $bench was not built (no benchmark in this version): skipped"
 fi

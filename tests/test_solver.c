@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "vertex/protocol.h"
 #include "vertex/topology.h"
 
 /* A network perturbed by random i.i.d. tensions N(0.12, 0.03^2)
@@ -312,9 +313,68 @@ static void test_disordered_start(void)
   vx_network_destroy(b);
 }
 
+/* Issue 2, acceptance 4, at the paper's noise: a 30x30 network whose
+ * tensions have the stationary statistics of DeltaLambda = 0.06 (20
+ * protocol steps of 0.025 at tau = 0.25, T1s on, as examples/speed's
+ * disordered start), displaced from its minimum by N(0, min(0.01, 0.1
+ * l_min)^2) per coordinate. Newton must reach 1e-10 in a handful of
+ * iterations and FIRE the same minimum. (Frozen-topology hexagons with
+ * i.i.d. N(0.12, 0.06^2) tensions have no minimum: docs/solver.md.) */
+static void test_30x30_disordered(void)
+{
+  vx_network *a = NULL, *b = NULL;
+  vx_protocol *p = NULL;
+  vx_protocol_options o;
+  vx_relax_stats st;
+  vxt_rng rng = {7};
+  size_t nv, v, e, m, k;
+  double *xy, *lmin, d;
+  vx_status r;
+  VXT_STATUS(vx_network_create_hexagonal(&a, 30, 30, NULL), VX_OK, "30x30 hexagons");
+  vx_protocol_options_init(&o);
+  o.tau = 0.25;
+  o.dt = 0.025;
+  o.seed = 7;
+  VXT_STATUS(vx_protocol_create(&p, a, &o), VX_OK, "protocol");
+  VXT_STATUS(vx_protocol_advance(p, 0.5), VX_OK, "20 stationary steps at DeltaLambda 0.06");
+  vx_protocol_destroy(p);
+  nv = vx_network_vertex_count(a);
+  xy = malloc(2 * nv * sizeof *xy);
+  lmin = malloc(nv * sizeof *lmin);
+  VXT_CHECK(xy && lmin, "allocation");
+  if (!xy || !lmin) return;
+  for (v = 0; v < nv; v++) lmin[v] = 0.1;
+  for (e = 0; e < vx_network_bond_count(a); e++) {
+    double l = 0.1 * vx_network_bond(a, e, &m, &k, NULL);
+    if (l < lmin[m]) lmin[m] = l;
+    if (l < lmin[k]) lmin[k] = l;
+  }
+  vx_network_get_positions(a, xy);
+  for (v = 0; v < 2 * nv; v++) xy[v] += lmin[v / 2] * vxt_normal(&rng);
+  VXT_STATUS(vx_network_set_positions(a, xy), VX_OK, "displaced");
+  VXT_STATUS(vx_network_clone(&b, a), VX_OK, "clone");
+  r = relax(a, VX_METHOD_NEWTON, 1e-10, 0, &st);
+  /* 6-11 iterations measured on such starts; 20 leaves room for the
+   * path-dependence of the preparation between builds */
+  VXT_CHECK(r == VX_OK && st.iterations <= 20,
+            "30x30 at DeltaLambda 0.06, displaced (start f_max %.2e): %s, f_max %.2e, %d "
+            "iterations, %d factorizations",
+            vx_network_max_force(b), vx_status_string(r), st.max_force, st.iterations,
+            st.factorizations);
+  r = relax(b, VX_METHOD_FIRE, 1e-10, 0, &st);
+  d = distance(a, b);
+  VXT_CHECK(r == VX_OK && d < 1e-6, "FIRE reaches the same minimum: %s, %d steps, distance %.2e",
+            vx_status_string(r), st.iterations, d);
+  free(xy);
+  free(lmin);
+  vx_network_destroy(a);
+  vx_network_destroy(b);
+}
+
 int main(void)
 {
   test_disordered_start();
+  test_30x30_disordered();
   test_second_collapse();
   test_collapse();
   test_quadratic();
