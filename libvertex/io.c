@@ -4,6 +4,7 @@
 #include "io_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -356,14 +357,20 @@ vx_status vx__network_print(FILE *f, const vx_network *net)
 vx_status vx__atomic_write(const char *path, vx_write_fn fn, const void *ctx)
 {
   size_t len = strlen(path);
-  char *tmp = vx__malloc(len + 16);
+  char *tmp = vx__malloc(len + 48);
   FILE *f;
-  int fd;
+  int fd = -1, k;
   vx_status st;
   if (!tmp) return vx__fail(VX_ERR_NOMEM, "out of memory writing '%s'", path);
-  memcpy(tmp, path, len);
-  memcpy(tmp + len, ".tmp.XXXXXX", 12);
-  fd = mkstemp(tmp);
+  /* PATH.tmp.PID.K, created exclusively: O_EXCL makes the name unique
+   * among threads and processes without any shared counter, and mode 0666
+   * lets the umask decide the permissions, as for any file the caller
+   * creates (mkstemp would make every output file 0600) */
+  for (k = 0; k < 10000 && fd < 0; k++) {
+    snprintf(tmp, len + 48, "%s.tmp.%ld.%d", path, (long)getpid(), k);
+    fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
   if (fd < 0) {
     st = vx__fail(VX_ERR_IO, "cannot create a temporary file next to '%s': %s", path,
                   strerror(errno));
