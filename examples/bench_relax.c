@@ -84,6 +84,7 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
     if (k == 0) {
       o.tau = 0.25;
       o.dt = 0.025;
+      o.max_topology_rounds = 100; /* as examples/speed: many collapses per step */
     }
     if (vx_protocol_create(&p, net, &o) != VX_OK ||
         (k == 0 ? vx_protocol_advance(p, 0.5) : tau > 0 ? vx_protocol_advance(p, tau) : VX_OK) !=

@@ -166,6 +166,10 @@ static vx_protocol *stationary_protocol(int n, unsigned long seed, const vx_prot
   fast.tau = 0.25;
   fast.dt = 0.025;
   fast.seed = seed;
+  /* its tension jumps (2.5x those of dt = 0.01 at tau = 1) collapse many
+   * bonds at once on 10^4 cells: steps there took up to 18 topology rounds
+   * (measured), the default allows 20 */
+  fast.max_topology_rounds = 100;
   if (vx_protocol_create(&p, *net, &fast) != VX_OK) return fail("vx_protocol_create"), NULL;
   if (vx_protocol_advance(p, 0.5) != VX_OK) return fail("stationary preparation"), NULL;
   vx_protocol_destroy(p);

@@ -219,15 +219,22 @@ static double vx__mean_bond(const vx_network *net)
 }
 
 /* Largest alpha <= 1 such that alpha p moves no vertex by more than
- * frac times the mean bond length, and shrinks no bond to less than half
- * its length. The displacement cap is global, not per bond: a per-bond
- * displacement cap would let the shortest bond of the network throttle
- * every step, while the line search already rejects steps that invert a
- * cell. The bond guard only binds when a step would collapse a bond: a
- * full Newton step from far away can otherwise carry a short bond through
- * zero length into another basin (or onto the kink of W at l = 0, where
- * no step decreases the force), which the quasistatic path never visits. */
-static double vx__step_cap(const vx_network *net, const double *p, double frac)
+ * frac times the mean bond length and, unless the relaxation stops at
+ * bonds shorter than lstop (> 0: the protocol's T1 threshold), shrinks no
+ * bond to less than half its length. The displacement cap is global, not
+ * per bond: a per-bond displacement cap would let the shortest bond of the
+ * network throttle every step, while the line search already rejects
+ * steps that invert a cell. The bond guard only binds when a step would
+ * collapse a bond: a full Newton step from far away can otherwise carry a
+ * short bond through zero length into another basin (or onto the kink of
+ * W at l = 0, where no step decreases the force), which a minimisation
+ * from a displaced state must not do. Inside the protocol (lstop > 0) a
+ * collapsing bond is the T1 mechanism: the relaxation stops when it
+ * crosses lstop and the topology round merges every bond below it at
+ * once. The guard there would let only the fastest-collapsing bond cross
+ * per relaxation (the step is global): on 10^4 cells a step needed 17 of
+ * the 20 allowed topology rounds instead of ~5, so it is off. */
+static double vx__step_cap(const vx_network *net, const double *p, double frac, double lstop)
 {
   double a = 1.0, lim = frac * vx__mean_bond(net);
   size_t v, b;
@@ -235,8 +242,7 @@ static double vx__step_cap(const vx_network *net, const double *p, double frac)
     double d = hypot(p[2 * v], p[2 * v + 1]);
     if (d * a > lim) a = lim / d;
   }
-  for (b = 0; b < net->nb; b++) {
-    /* |l + t dl|^2 = |l|^2 / 4: dd t^2 + 2 ld t + 3/4 ll = 0 */
+  for (b = 0; lstop <= 0 && b < net->nb; b++) {
     int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
     double l[2], dl[2], ll, ld, dd, disc, t;
     vx__bond_vector(net, (int)b, l);
@@ -246,6 +252,7 @@ static double vx__step_cap(const vx_network *net, const double *p, double frac)
     ld = l[0] * dl[0] + l[1] * dl[1];
     dd = dl[0] * dl[0] + dl[1] * dl[1];
     if (!(ll > 0) || ld >= 0) continue; /* zero-length bond, or the step lengthens it */
+    /* |l + t dl|^2 = |l|^2 / 4: dd t^2 + 2 ld t + 3/4 ll = 0 */
     disc = ld * ld - 0.75 * ll * dd;
     if (disc < 0) continue; /* never reaches half its length */
     t = 0.75 * ll / (-ld + sqrt(disc)); /* the smaller positive root */
@@ -421,7 +428,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       st->fallbacks |= VX_FALLBACK_SADDLE;
       fallbacks++;
       {
-        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP);
+        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP, s->opt.stop_bond_length);
         /* the move along negative curvature lowers W to second order */
         double *v = s->v, sgn = vx__dot(n, g, v) > 0 ? -1 : 1;
         for (i = 0; i < n; i++) x[i] += sgn * a * v[i];
@@ -475,7 +482,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       continue;
     }
     /* step cap, then backtracking Armijo line search on W (steps 3-4) */
-    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP);
+    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, s->opt.stop_bond_length);
     memcpy(x0, x, n * sizeof(double));
     alpha = cap;
     for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
@@ -521,9 +528,12 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       /* a step the line search had to cut by 4 or more is as bad a model
        * as a low rho: without this, a nearly singular soft mode made the
        * full step ~2^11 too long in every iteration and Newton crept */
-      if (cap < 0.5 && k == 0) {
+      if (cap < 0.5 && k == 0 && !(s->opt.stop_bond_length > 0)) {
         /* the step cap, not the model, limited the step: a step this
-         * short tells nothing of the model's quality (rho ~ 1). Shift so
+         * short tells nothing of the model's quality (rho ~ 1). (Not
+         * inside the protocol, lstop > 0: there the displacement cap binds
+         * on the steps toward a T1, and damping them made the 10^4-cell
+         * steps need more topology rounds.) Shift so
          * that the next step along p is about as long as this one:
          * |p(tau)| ~ |p| kappa / (kappa + tau) with kappa = p.H.p / p.p,
          * as a trust-region radius would (the soft modes that made p long
