@@ -200,17 +200,24 @@ typedef enum { START_HEXAGONS = 0, START_DISORDERED = 1 } start_kind;
  * update of the tensions, the perturbation of a protocol step, is not
  * used: at fixed topology it often has no minimum, a bond near the T1
  * threshold collapses; examples/bench_relax --perturb ou shows it.) */
-static vx_network *disordered(int n, unsigned long long seed)
+static vx_network *stationary_network(int n, unsigned long long seed)
 {
   vx_protocol_options o;
   vx_protocol *p;
   vx_network *net = NULL;
-  rng_t r = {seed};
-  size_t nv, b, v, m, k;
-  double *xy, *lmin;
   vx_protocol_options_init(&o);
   if (!(p = stationary_protocol(n, (unsigned long)seed, &o, &net))) return NULL;
   vx_protocol_destroy(p);
+  return net;
+}
+
+static vx_network *displaced(const vx_network *balanced, unsigned long long seed)
+{
+  vx_network *net = NULL;
+  rng_t r = {seed};
+  size_t nv, b, v, m, k;
+  double *xy, *lmin;
+  if (vx_network_clone(&net, balanced) != VX_OK) return fail("clone"), NULL;
   nv = vx_network_vertex_count(net);
   xy = malloc(2 * nv * sizeof *xy);
   lmin = malloc(nv * sizeof *lmin);
@@ -305,14 +312,37 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
   for (k = 0; k < rs->nsizes; k++) {
     int n = rs->sizes[k], large = k == rs->nsizes - 1 && rs->nsizes > 1;
     unsigned long long sd = a->seed + 1000u * (unsigned)n;
-    vx_network *start = kind == START_HEXAGONS ? noisy(n, n, 0.03, sd) : disordered(n, sd),
-               *ref = NULL;
+    vx_network *start = NULL, *ref = NULL, *bal = NULL;
     vx_relax_stats st;
-    vx_status status;
+    vx_status status = VX_ERR_NOT_CONVERGED;
     double W_ref, cpu;
-    if (!start) return -1;
-    relax_once(start, VX_METHOD_NEWTON, 1e-13, 0, &ref, &st, &status, &cpu);
-    if (!ref || status != VX_OK) return fail("reference minimum at 1e-13");
+    /* reference minimum: 1e-13, at the round-off floor of W ~ 4e3 on 10^4
+     * disordered cells 3e-13. A displaced disordered start can leave the
+     * basin of its minimum (a bond near the T1 threshold then collapses:
+     * no minimum at fixed topology, which Newton reports); such a start is
+     * not a force-balance problem, and the next displacement is drawn
+     * (at most 5, each reported) */
+    double reftol = kind == START_DISORDERED && n >= 100 ? 3e-13 : 1e-13;
+    int attempt;
+    if (kind == START_HEXAGONS) {
+      if (!(start = noisy(n, n, 0.03, sd))) return -1;
+      relax_once(start, VX_METHOD_NEWTON, reftol, 0, &ref, &st, &status, &cpu);
+    } else {
+      if (!(bal = stationary_network(n, sd))) return -1;
+      for (attempt = 0; attempt < 5; attempt++) {
+        vx_network_destroy(start);
+        vx_network_destroy(ref);
+        ref = NULL;
+        if (!(start = displaced(bal, sd + 7919u * (unsigned)attempt))) return -1;
+        relax_once(start, VX_METHOD_NEWTON, reftol, 0, &ref, &st, &status, &cpu);
+        if (status == VX_OK) break;
+        printf("force balance, disordered start, %dx%d: displacement %d has no minimum at "
+               "fixed topology (%s); next one\n",
+               n, n, attempt, vx_last_error());
+      }
+      vx_network_destroy(bal);
+    }
+    if (!ref || status != VX_OK) return fail("reference minimum");
     W_ref = st.energy;
     printf("force balance, %s start, %dx%d (%zu cells, start f_max %.2e): reference W = %.15g "
            "(f_max %.1e)\n",

@@ -15,6 +15,7 @@
 /* Above this shift (relative to mean(H_ii)) Newton falls back to FIRE. */
 #define VX_NEWTON_SHIFT_MAX 1e6
 #define VX_NEWTON_LM_FLOOR 1e-6     /* smallest grown LM shift / mean(H_ii) */
+#define VX_NEWTON_COLLAPSE 1e-6     /* bond / mean bond: collapsed (standalone relaxations) */
 #define VX_NEWTON_ARMIJO 1e-4       /* Armijo constant c1 */
 #define VX_NEWTON_STEP_CAP 0.5      /* max vertex displacement / mean bond length */
 #define VX_NEWTON_ROUNDOFF 1e3      /* |predicted dW| < this eps |W|: round-off regime */
@@ -513,6 +514,19 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       continue;
     }
     ls_fail = 0;
+    if (!(s->opt.stop_bond_length > 0)) {
+      /* a bond the guard of the step cap halves step after step is
+       * collapsing (no minimum at finite length): stop before its 1/l
+       * Hessian terms overflow; the solver appends the collapse note */
+      long sb = vx__short_bond(net, VX_NEWTON_COLLAPSE * vx__mean_bond(net));
+      if (sb >= 0) {
+        st->iterations += it + 1;
+        return vx__fail(VX_ERR_NOT_CONVERGED,
+                        "Newton: bond %ld shrank below %g of the mean bond length at "
+                        "iteration %d",
+                        sb, VX_NEWTON_COLLAPSE, it + 1);
+      }
+    }
     if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
       st->iterations += it + 1;
       return vx__fail(VX_ERR_NOT_CONVERGED,
@@ -539,7 +553,8 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
          * as a trust-region radius would (the soft modes that made p long
          * are damped, the direction turns toward the gradient) */
         double kappa = (-slope - tau * pp) / pp;
-        if (kappa > 0) tau = fmax(tau, kappa * (1 / cap - 1));
+        if (kappa > 0 && cap > 0)
+          tau = fmin(fmax(tau, kappa * (1 / cap - 1)), VX_NEWTON_SHIFT_MAX * meandiag);
       } else if (rho > 0.25 && k == 0)
         tau = fmax(sigma_min, tau / 4);
       else if (k >= 2)
