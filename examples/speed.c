@@ -317,11 +317,11 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
     vx_status status = VX_ERR_NOT_CONVERGED;
     double W_ref, cpu;
     /* reference minimum: 1e-13, at the round-off floor of W ~ 4e3 on 10^4
-     * disordered cells 3e-13. A displaced disordered start can leave the
-     * basin of its minimum (a bond near the T1 threshold then collapses:
-     * no minimum at fixed topology, which Newton reports); such a start is
-     * not a force-balance problem, and the next displacement is drawn
-     * (at most 5, each reported) */
+     * disordered cells 3e-13. From a displaced disordered start the
+     * reference relaxation can end at a collapsing bond (a bond near the T1
+     * threshold: the start lies outside the basin of a minimum with that
+     * bond, or Newton's path left it); such a start is not used and the
+     * next displacement is drawn (at most 5, each reported) */
     double reftol = kind == START_DISORDERED && n >= 100 ? 3e-13 : 1e-13;
     int attempt;
     if (kind == START_HEXAGONS) {
@@ -336,8 +336,8 @@ static int run_relax(const fig_args *a, const relax_scale *rs, relax_result *res
         if (!(start = displaced(bal, sd + 7919u * (unsigned)attempt))) return -1;
         relax_once(start, VX_METHOD_NEWTON, reftol, 0, &ref, &st, &status, &cpu);
         if (status == VX_OK) break;
-        printf("force balance, disordered start, %dx%d: displacement %d has no minimum at "
-               "fixed topology (%s); next one\n",
+        printf("force balance, disordered start, %dx%d: from displacement %d the reference "
+               "relaxation does not converge at fixed topology (%s); start not used, next one\n",
                n, n, attempt, vx_last_error());
       }
       vx_network_destroy(bal);

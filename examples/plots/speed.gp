@@ -1,6 +1,7 @@
 # speed.gp: the charts of examples/speed (docs/performance.md) from its TSVs.
 # Usage: gnuplot -e "dir='OUT'" examples/plots/speed.gp
-# Writes OUT/speed_relax.png, OUT/speed_accuracy.png, OUT/speed_scaling.png.
+# Writes OUT/speed_relax.png, OUT/speed_relax_disordered.png, OUT/speed_accuracy.png,
+# OUT/speed_scaling.png.
 if (!exists("dir")) dir = "figures"
 relax = dir."/speed_relax.tsv"
 proto = dir."/speed_protocol.tsv"
@@ -10,14 +11,20 @@ set datafile separator "\t"
 set terminal pngcairo size 1650,900 font ",12"
 
 # ---- 1. force balance: time and error against the tolerance, per size ----
-set output dir."/speed_relax.png"
+# one chart per start: speed_relax (weakly perturbed hexagons) and
+# speed_relax_disordered (the paper's noise, displaced; docs/performance.md)
 array M[5] = ["newton", "fire", "fire2", "bfgs", "cg"]
 array C[5] = ["#d03030", "#3b6fc4", "#6cbf6c", "#f0a040", "#8040a0"]
 # the sizes of this run (written by speed: sizes = "10 30 100")
 sizes = "10 30 100"
 if (exists("dir") && system("test -f ".dir."/speed_sizes.gp && echo 1") eq "1") load dir."/speed_sizes.gp"
 nsz = words(sizes)
-set multiplot layout 2,nsz title "Force balance from the same start: wall time and error of the result (open: tolerance not reached)"
+do for [start in "speed_relax speed_relax_disordered"] {
+relax = dir."/".start.".tsv"
+if (system("test -f ".relax." && echo 1") eq "1") {
+set output dir."/".start.".png"
+what = (start eq "speed_relax") ? "hexagons with i.i.d. tensions N(0.12, 0.03^2)" : "disordered network at DeltaLambda 0.06, displaced"
+set multiplot layout 2,nsz title "Force balance from the same start (".what."): wall time and error of the result (open: tolerance not reached)"
 set logscale xy
 set format x "10^{%T}"
 set format y "10^{%T}"
@@ -43,6 +50,8 @@ do for [n in sizes] {
          with points pt 6 ps 1.5 lc rgb C[i] notitle
 }
 unset multiplot
+}
+}
 set autoscale x
 
 # ---- 2. whole protocol: the speed-versus-accuracy chart ----

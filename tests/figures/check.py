@@ -626,7 +626,7 @@ CHECKS = {
 }
 
 # PNG files a program writes, when not just NAME.png.
-PNGS = {"speed": ["speed_relax.png", "speed_accuracy.png", "speed_scaling.png"]}
+PNGS = {"speed": ["speed_relax.png", "speed_relax_disordered.png", "speed_accuracy.png", "speed_scaling.png"]}
 
 # Programs rerun by smoke.py on the same output directory (resume check).
 RERUN = {"fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig9"}
