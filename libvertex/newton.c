@@ -232,9 +232,11 @@ static double vx__mean_bond(const vx_network *net)
  * from a displaced state must not do. Inside the protocol (lstop > 0) a
  * collapsing bond is the T1 mechanism: the relaxation stops when it
  * crosses lstop and the topology round merges every bond below it at
- * once. The guard there would let only the fastest-collapsing bond cross
- * per relaxation (the step is global): on 10^4 cells a step needed 17 of
- * the 20 allowed topology rounds instead of ~5, so it is off. */
+ * once. The guard there lets only the fastest-collapsing bond cross per
+ * relaxation (the step is global): with it, a 10^4-cell step of the fast
+ * stationary preparation of examples/speed ran out of the 20 topology
+ * rounds at every sub-step depth; without it (as before the guard
+ * existed) the same step takes 16-18 rounds. So it is off there. */
 static double vx__step_cap(const vx_network *net, const double *p, double frac, double lstop)
 {
   double a = 1.0, lim = frac * vx__mean_bond(net);
@@ -539,15 +541,13 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
       double act = vx__energy(net) - W;
       double rho = pred != 0 ? act / pred : 1;
-      /* a step the line search had to cut by 4 or more is as bad a model
-       * as a low rho: without this, a nearly singular soft mode made the
-       * full step ~2^11 too long in every iteration and Newton crept */
       if (cap < 0.5 && k == 0 && !(s->opt.stop_bond_length > 0)) {
         /* the step cap, not the model, limited the step: a step this
-         * short tells nothing of the model's quality (rho ~ 1). (Not
-         * inside the protocol, lstop > 0: there the displacement cap binds
-         * on the steps toward a T1, and damping them made the 10^4-cell
-         * steps need more topology rounds.) Shift so
+         * short tells nothing of the model's quality (rho ~ 1). (Only for
+         * standalone relaxations, like the bond guard: inside the protocol
+         * the relaxations start next to their minimum and the stop at
+         * lstop handles collapsing bonds; one 10^4-cell step took 16-18
+         * topology rounds with or without this rule.) Shift so
          * that the next step along p is about as long as this one:
          * |p(tau)| ~ |p| kappa / (kappa + tau) with kappa = p.H.p / p.p,
          * as a trust-region radius would (the soft modes that made p long
@@ -557,6 +557,9 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
           tau = fmin(fmax(tau, kappa * (1 / cap - 1)), VX_NEWTON_SHIFT_MAX * meandiag);
       } else if (rho > 0.25 && k == 0)
         tau = fmax(sigma_min, tau / 4);
+      /* a step the line search had to cut by 4 or more is as bad a model
+       * as a low rho: without this, a nearly singular soft mode made the
+       * full step ~2^11 too long in every iteration and Newton crept */
       else if (k >= 2)
         tau = fmax(4 * tau, VX_NEWTON_LM_FLOOR * meandiag);
       else if (rho < 0.25)
