@@ -3,7 +3,8 @@
  * Threads: a pool of args.threads workers takes tasks from a
  * mutex-protected "next task" counter, one realization per thread.
  * Results: a finished task is written to OUT/runs/TAG-IIII.res as hex
- * floats (exact) behind a header line naming tag, seed, index and n_result,
+ * floats (exact) behind a header line naming tag, seed, index, n_result and
+ * the library version (results of another version are recomputed),
  * atomically (temporary file + rename); the next run reads and validates
  * it and skips the task (unless --fresh).
  * MPI (FIG_HAVE_MPI): task i runs on rank i % size; every rank fills only
@@ -495,7 +496,9 @@ void fig_fit_row(fig_tsv *t, const char *name, double value, double se, double p
 
 /* ----------------------------------------------------------- ensembles --- */
 
-#define RES_MAGIC "# libvertex-fig-result v1"
+/* v2 adds the library version: results of another version are recomputed
+ * (a changed solver changes the trajectories, docs/figures.md) */
+#define RES_MAGIC "# libvertex-fig-result v2"
 
 typedef struct runner runner;
 
@@ -543,7 +546,7 @@ static int res_path(char *buf, size_t size, const fig_args *a, const char *tag, 
 static int load_result(const fig_args *a, const char *tag, int i, unsigned long seed,
                        int n_result, double *row, int quiet)
 {
-  char path[FIG_PATH_MAX], line[512], ftag[256];
+  char path[FIG_PATH_MAX], line[512], ftag[256], fver[64];
   unsigned long fseed;
   int findex, fn, k, ok = 0;
   FILE *f;
@@ -556,9 +559,19 @@ static int load_result(const fig_args *a, const char *tag, int i, unsigned long 
     return 0;
   }
   if (!fgets(line, sizeof line, f) || strncmp(line, RES_MAGIC " ", strlen(RES_MAGIC) + 1) != 0 ||
-      sscanf(line + strlen(RES_MAGIC), " tag %255s seed %lu index %d n_result %d", ftag, &fseed,
-             &findex, &fn) != 4) {
-    if (!quiet) fprintf(stderr, "%s: note: %s has no valid header line: recomputing it\n", a->name, path);
+      sscanf(line + strlen(RES_MAGIC), " tag %255s seed %lu index %d n_result %d library %63s",
+             ftag, &fseed, &findex, &fn, fver) != 5) {
+    if (!quiet)
+      fprintf(stderr,
+              "%s: note: %s has no valid header line (or one of an older format, without the "
+              "library version): recomputing it\n",
+              a->name, path);
+    goto out;
+  }
+  if (strcmp(fver, vx_version()) != 0) {
+    if (!quiet)
+      fprintf(stderr, "%s: note: %s was computed by libvertex %s, this is %s: recomputing it\n",
+              a->name, path, fver, vx_version());
     goto out;
   }
   if (strcmp(ftag, tag) != 0 || findex != i || fn != n_result || fseed != seed) {
@@ -601,7 +614,8 @@ static int save_result(const fig_args *a, const char *tag, int i, unsigned long 
     fprintf(stderr, "%s: error: cannot open %s for writing: %s\n", a->name, tmp, strerror(errno));
     return -1;
   }
-  fprintf(f, RES_MAGIC " tag %s seed %lu index %d n_result %d\n", tag, seed, i, n_result);
+  fprintf(f, RES_MAGIC " tag %s seed %lu index %d n_result %d library %s\n", tag, seed, i,
+          n_result, vx_version());
   for (k = 0; k < n_result; k++) fprintf(f, "%a\n", row[k]);
   fprintf(f, "# end\n");
   bad = fflush(f) != 0 || ferror(f);
