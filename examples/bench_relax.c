@@ -87,8 +87,7 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
       o.max_topology_rounds = 100; /* as examples/speed: many collapses per step */
     }
     if (vx_protocol_create(&p, net, &o) != VX_OK ||
-        (k == 0 ? vx_protocol_advance(p, 0.5) : tau > 0 ? vx_protocol_advance(p, tau) : VX_OK) !=
-            VX_OK) {
+        ((k == 0 || tau > 0) && vx_protocol_advance(p, k == 0 ? 0.5 : tau) != VX_OK)) {
       fprintf(stderr, "protocol: %s\n", vx_last_error());
       exit(1);
     }

@@ -194,9 +194,11 @@ typedef enum { START_HEXAGONS = 0, START_DISORDERED = 1 } start_kind;
 /* The disordered start: NxN hexagons brought to the stationary state of
  * the paper's noise (DeltaLambda = 0.06, T1s; stationary_protocol), force
  * balanced, then every vertex displaced by N(0, sigma^2) per coordinate
- * with sigma = min(0.01, 0.1 x its shortest bond) [sqrt(A0)]. The balanced
- * state stays the minimum (no bond can flip); the displacement excites
- * every mode, the soft ones of the disordered network included. (One OU
+ * with sigma = min(0.01, 0.1 x its shortest bond) [sqrt(A0)], so that no
+ * bond can flip; the displacement excites every mode, the soft ones of the
+ * disordered network included. Near a T1 threshold the basin of the
+ * balanced state can be smaller than that (run_relax then draws another
+ * displacement). (One OU
  * update of the tensions, the perturbation of a protocol step, is not
  * used: at fixed topology it often has no minimum, a bond near the T1
  * threshold collapses; examples/bench_relax --perturb ou shows it.) */
@@ -868,7 +870,7 @@ int main(int argc, char **argv)
                      INFINITY};
   variant vars[24];
   /* at most 4 + 12 variants below */
-  int nv = 0, rc, k, m, nv_dummy;
+  int nv = 0, rc, k, m, nv_dummy, sk;
   double expo = NAN, t_start, parts = 15;
   fig_tsv *t;
   fig_option opts[] = {{"parts", "bit mask of the parts to run: 1 force balance, 2 protocol, 4 "
@@ -951,13 +953,13 @@ int main(int argc, char **argv)
   if (!t) return fig_finish(&a, 1);
   fig_tsv_columns(t, "target[name]", "measured[1]", "goal[1]", "met[1]", NULL);
   printf("\ntargets (ratios in this run; wall time, and CPU time in brackets):\n");
-  for (nv_dummy = 0; nv_dummy < 2; nv_dummy++)
+  for (sk = START_HEXAGONS; sk <= START_DISORDERED; sk++)
     for (k = 1; k < rs.nsizes; k++) {
       /* Newton to 1e-10 against the best of the others that reached it;
        * when none did (capped FIRE), the fastest capped run bounds the
        * ratio from below */
-      const relax_result *rr = &rres[nv_dummy][k];
-      const char *sfx = nv_dummy ? "_disordered" : "";
+      const relax_result *rr = &rres[sk][k];
+      const char *sfx = sk == START_DISORDERED ? "_disordered" : "";
       double best = INFINITY, bestc = INFINITY, lb = INFINITY, lbc = INFINITY, ratio, ratioc;
       int n = rs.sizes[k], bound;
       double goal = n >= 100 ? 50 : 20;
@@ -981,7 +983,7 @@ int main(int argc, char **argv)
               sfx, bound ? "_lower_bound" : "", ratioc, goal, ratioc >= goal);
       printf("  %s start, %dx%d: Newton to 1e-10 is %s%.1fx (%s%.1fx) faster than the best of "
              "FIRE/FIRE2/BFGS/CG %s (goal %gx)\n",
-             nv_dummy ? "disordered" : "hexagonal", n, n, bound ? ">= " : "", ratio,
+             sk == START_DISORDERED ? "disordered" : "hexagonal", n, n, bound ? ">= " : "", ratio,
              bound ? ">= " : "", ratioc,
              bound ? "(none reached it within its cap: a lower bound)" : "that reached it", goal);
     }

@@ -220,7 +220,7 @@ static double vx__mean_bond(const vx_network *net)
 }
 
 /* Largest alpha <= 1 such that alpha p moves no vertex by more than
- * frac times the mean bond length and, unless the relaxation stops at
+ * frac times the mean bond length lmean and, unless the relaxation stops at
  * bonds shorter than lstop (> 0: the protocol's T1 threshold), shrinks no
  * bond to less than half its length. The displacement cap is global, not
  * per bond: a per-bond displacement cap would let the shortest bond of the
@@ -237,9 +237,10 @@ static double vx__mean_bond(const vx_network *net)
  * stationary preparation of examples/speed ran out of the 20 topology
  * rounds at every sub-step depth; without it (as before the guard
  * existed) the same step takes 16-18 rounds. So it is off there. */
-static double vx__step_cap(const vx_network *net, const double *p, double frac, double lstop)
+static double vx__step_cap(const vx_network *net, const double *p, double frac, double lmean,
+                           double lstop)
 {
-  double a = 1.0, lim = frac * vx__mean_bond(net);
+  double a = 1.0, lim = frac * lmean;
   size_t v, b;
   for (v = 0; v < net->nv; v++) {
     double d = hypot(p[2 * v], p[2 * v + 1]);
@@ -382,7 +383,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
   memcpy(s->xbest, x, n * sizeof(double));
 
   for (it = 0; it < max_iter; it++) {
-    double slope, alpha, Wt, pp, cap;
+    double slope, alpha, Wt, pp, cap, lmean;
     int pd, k;
     {
       double t0 = vx__now();
@@ -431,7 +432,8 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       st->fallbacks |= VX_FALLBACK_SADDLE;
       fallbacks++;
       {
-        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP, s->opt.stop_bond_length);
+        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP, vx__mean_bond(net),
+                                s->opt.stop_bond_length);
         /* the move along negative curvature lowers W to second order */
         double *v = s->v, sgn = vx__dot(n, g, v) > 0 ? -1 : 1;
         for (i = 0; i < n; i++) x[i] += sgn * a * v[i];
@@ -485,7 +487,8 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       continue;
     }
     /* step cap, then backtracking Armijo line search on W (steps 3-4) */
-    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, s->opt.stop_bond_length);
+    lmean = vx__mean_bond(net);
+    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, lmean, s->opt.stop_bond_length);
     memcpy(x0, x, n * sizeof(double));
     alpha = cap;
     for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
@@ -520,7 +523,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       /* a bond the guard of the step cap halves step after step is
        * collapsing (no minimum at finite length): stop before its 1/l
        * Hessian terms overflow; the solver appends the collapse note */
-      long sb = vx__short_bond(net, VX_NEWTON_COLLAPSE * vx__mean_bond(net));
+      long sb = vx__short_bond(net, VX_NEWTON_COLLAPSE * lmean);
       if (sb >= 0) {
         st->iterations += it + 1;
         return vx__fail(VX_ERR_NOT_CONVERGED,
