@@ -3,8 +3,9 @@
 #
 # On a fresh Debian 12 machine (as root) it first installs the Debian
 # packages that are missing, then runs the whole test suite twice:
-#   1. build-test/  plain build, -Dwerror=true (also builds the Doxygen
-#                   reference and checks it has no warning)
+#   1. build-test/  plain build, -Dwerror=true -Dmpi=enabled (also builds
+#                   the Doxygen reference and checks it has no warning; the
+#                   MPI ensemble test runs here)
 #   2. build-asan/  -Db_sanitize=address,undefined -Db_lundef=false
 #                   -Dwerror=true -Dfault_injection=true, with LeakSanitizer
 #                   on (the failure-injection test, tests/test_faults.c,
@@ -19,8 +20,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$(pwd)
 
+# libopenmpi-dev and openmpi-bin: the plain build is configured with MPI so
+# that the fig3-mpi test (issue 7, acceptance 6) runs rather than skips
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libopenblas0-serial python3 binutils doxygen)
+  libopenblas0-serial python3 binutils doxygen libopenmpi-dev openmpi-bin)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh
@@ -90,7 +93,7 @@ run_suite() {
 }
 
 test_args=()
-run_suite build-test -Dwerror=true
+run_suite build-test -Dwerror=true -Dmpi=enabled
 
 # Sanitizer run: leaks are errors; UB stops the test with a stack trace.
 # The documentation is built and checked by the plain run only.

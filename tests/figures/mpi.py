@@ -8,7 +8,10 @@ hold the command line, differ by design). Realizations i run on rank
 i % 2 and are gathered exactly (figcommon.c), so the two must be
 identical. Exit status 77 (skipped) when the build has no MPI
 (HAVE_MPI = 0, i.e. not configured with -Dmpi=enabled) or mpirun is not
-installed; 0 on success, 1 on a difference or failure.
+installed, or when mpirun cannot start 2 ranks of a trivial program (an
+MPI runtime unusable on this machine, which says nothing about the
+figure programs; the reason is printed); 0 on success, 1 on a difference
+or failure.
 """
 import os
 import shutil
@@ -38,16 +41,20 @@ def main(argv):
         print("skipped: %s" % ("this build has no MPI (-Dmpi=enabled)" if not have_mpi
                                else "mpirun is not installed"))
         return 77
-    a = tempfile.mkdtemp(prefix="mpi-%s-threads-" % name, dir=os.getcwd())
-    b = tempfile.mkdtemp(prefix="mpi-%s-ranks-" % name, dir=os.getcwd())
-    if run([prog, "--scale", "smoke", "--out", a, "--threads", "2"]) != 0:
-        print("FAIL: the threaded run failed")
-        return 1
     # as root in containers Open MPI needs --allow-run-as-root; more ranks
     # than cores needs --oversubscribe (both harmless otherwise)
     extra = ["--allow-run-as-root", "--oversubscribe"] if "Open MPI" in subprocess.run(
         [mpirun, "--version"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
         text=True).stdout else []
+    if run([mpirun] + extra + ["-np", "2", sys.executable, "-c", "pass"]) != 0:
+        print("skipped: mpirun cannot start 2 ranks of a trivial program here "
+              "(output above)")
+        return 77
+    a = tempfile.mkdtemp(prefix="mpi-%s-threads-" % name, dir=os.getcwd())
+    b = tempfile.mkdtemp(prefix="mpi-%s-ranks-" % name, dir=os.getcwd())
+    if run([prog, "--scale", "smoke", "--out", a, "--threads", "2"]) != 0:
+        print("FAIL: the threaded run failed")
+        return 1
     if run([mpirun] + extra + ["-np", "2", prog, "--scale", "smoke", "--out", b,
                                "--threads", "1"]) != 0:
         print("FAIL: the MPI run failed")
