@@ -68,7 +68,12 @@ run() {
   # the per-realization results under runs/ are counted, not listed
   files=$(find "$out" -type f -newer "$stamp" ! -name index.md ! -path "$out/runs/*" | sort |
     sed "s|^$out/||" | tr '\n' ' ')
-  nruns=$(find "$out/runs" -type f -newer "$stamp" 2>/dev/null | wc -l)
+  # (no runs/ yet on a fresh checkout: find would fail and, under
+  # pipefail, end the script)
+  nruns=0
+  if [ -d "$out/runs" ]; then
+    nruns=$(find "$out/runs" -type f -newer "$stamp" | wc -l)
+  fi
   if [ "$nruns" -gt 0 ]; then files="$files runs/: $nruns realization files"; fi
   if [ "$rc" -ne 0 ]; then
     echo "error: '$*' exited with status $rc" >&2
