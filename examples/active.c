@@ -270,6 +270,13 @@ vx_status active_fit_reduced(const active_params *p, const double *results,
   data.q_sigma = isfinite(sq) ? qs : NULL;
   data.dphi_sigma = isfinite(sp) && isfinite(sq) ? ds : NULL;
   if (!data.dphi_sigma) data.q_sigma = NULL;
+  /* The five parameters are strongly correlated (g(|Q0|) = 0 ties beta1,
+   * beta2 and lambda0; docs/figures.md): the trust region walks a long
+   * valley, and the default 200 iterations ended short of the minimum on
+   * the quick-scale data of 0.2.1 (chi2 87 from both starts). */
+  vx_continuum_fit_options opts;
+  vx_continuum_fit_options_init(&opts);
+  opts.max_iterations = 5000;
   for (s = 0; s < 2; s++) {
     vx_continuum_reduced r;
     vx_continuum_fit_result fr;
@@ -281,7 +288,7 @@ vx_status active_fit_reduced(const active_params *p, const double *results,
       r.beta4 = 1.0;
       r.lambda0 = -(0.5 * r.beta2 * q0 * q0 + r.beta1 * q0);
     }
-    st = vx_continuum_fit_reduced(&fr, &r, &data, NULL);
+    st = vx_continuum_fit_reduced(&fr, &r, &data, &opts);
     if (st == VX_OK && (!got || fr.chi2 < fit->chi2)) {
       *out = r;
       *fit = fr;
