@@ -12,6 +12,12 @@
 #      produced; each program's output is kept in figures/NAME.log.
 # It prints every command it runs. Exit status 0 only if everything it ran
 # succeeded.
+#
+# Environment (for the test of this script, tests/infra/main_smoke.sh; the
+# defaults are the main job): MAIN_BUILD (build directory, build-main),
+# MAIN_OUT (output directory, figures), MAIN_SCALE (--scale of the figure
+# programs, quick), MAIN_BENCH_SIZES (--sizes of both bench_relax runs;
+# default: the benchmark's own, then 30 for the disordered start).
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -25,8 +31,15 @@ source scripts/install-missing.sh
 
 install_missing "${packages[@]}"
 
-build="build-main"
-out="figures"
+build=${MAIN_BUILD:-build-main}
+out=${MAIN_OUT:-figures}
+scale=${MAIN_SCALE:-quick}
+bench_sizes=()
+disordered_sizes=(--sizes 30)
+if [ -n "${MAIN_BENCH_SIZES:-}" ]; then
+  bench_sizes=(--sizes "$MAIN_BENCH_SIZES")
+  disordered_sizes=(--sizes "$MAIN_BENCH_SIZES")
+fi
 # CHOLMOD (Debian, SuiteSparse 5.12) opens OpenMP teams inside every
 # supernodal factorization with a compiled-in thread count that
 # OMP_NUM_THREADS does not override; with one realization per core they only
@@ -84,11 +97,11 @@ run() {
 
 bench=$build/examples/bench_relax
 if [ -x "$bench" ]; then
-  run bench_relax "$bench"
+  run bench_relax "$bench" "${bench_sizes[@]}"
   # the same comparison on the disordered networks simulations live in
   # (the paper's DeltaLambda = 0.06, displaced from their minimum;
   # docs/performance.md section 1)
-  run bench_relax_disordered "$bench" --sizes 30 --protocol 0 --noise 0.06
+  run bench_relax_disordered "$bench" "${disordered_sizes[@]}" --protocol 0 --noise 0.06
 else
   echo "== $bench was not built (no benchmark in this version): skipped"
 fi
@@ -97,7 +110,7 @@ nfig=0
 for prog in "$build"/examples/fig*; do
   if [ ! -f "$prog" ] || [ ! -x "$prog" ]; then continue; fi
   nfig=$((nfig + 1))
-  run "$(basename "$prog")" "$prog" --scale quick --out "$out/"
+  run "$(basename "$prog")" "$prog" --scale "$scale" --out "$out/"
 done
 if [ "$nfig" -eq 0 ]; then
   echo "== no figure program ($build/examples/fig*) exists in this version: no figure reproduced"

@@ -21,9 +21,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$(pwd)
 
 # libopenmpi-dev and openmpi-bin: the plain build is configured with MPI so
-# that the fig3-mpi test (issue 7, acceptance 6) runs rather than skips
+# that the fig3-mpi test (issue 7, acceptance 6) runs rather than skips;
+# gnuplot-nox: the figure tests then check the PNGs too, and the main-smoke
+# test (scripts/main.sh, which needs it) installs nothing itself
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libopenblas0-serial python3 binutils doxygen libopenmpi-dev openmpi-bin)
+  libopenblas0-serial python3 binutils doxygen libopenmpi-dev openmpi-bin gnuplot-nox)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh

@@ -5,6 +5,10 @@
 #                                *installed* library with pkg-config only
 #   subproject                   a meson project using libvertex as a
 #                                subproject through dependency('vertex')
+#   main-smoke                   the README's main job (scripts/main.sh) end
+#                                to end with the figures at smoke scale, in
+#                                its own release build (unsanitized builds
+#                                only: it does not use this build)
 # (docs/meson.build adds doxygen-warnings when doxygen is found.)
 #
 # Variables used from the parent scopes: vx_public_headers (include/),
@@ -130,3 +134,13 @@ test('subproject', vx_bash,
   args: [files('subproject.sh'), meson.project_source_root()],
   env: vx_subproject_env,
   suite: 'packaging', timeout: 600)
+
+# ---------------------------------------------------------------------------
+# Main-job test: scripts/main.sh as on a fresh checkout, at smoke scale. It
+# configures and builds its own release build, so one run per CI (the
+# sanitized build would only repeat the same unsanitized work).
+if get_option('b_sanitize') == 'none'
+  test('main-smoke', vx_bash,
+    args: [files('main_smoke.sh'), meson.project_source_root()],
+    suite: 'packaging', timeout: 900)
+endif
