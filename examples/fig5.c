@@ -23,7 +23,7 @@
  *                    ~0.3);
  * and fig5.png (examples/plots/fig5.gp).
  *
- * Usage: fig5 [--scale smoke|quick|paper] [--tol DRIFT] [--window TAU]
+ * Usage: fig5 [--scale smoke|quick|paper] [--n N] [--tol DRIFT] [--window TAU]
  *             [--tmax TAU] [--tavg TAU] [common options] */
 #include <math.h>
 #include <stdio.h>
@@ -273,8 +273,9 @@ static void describe(fig_tsv *t, const fig5_params *p, int R)
 int main(int argc, char **argv)
 {
   fig_args a;
-  double tol = NAN, window = NAN, tmax = NAN, tavg = NAN;
+  double tol = NAN, window = NAN, tmax = NAN, tavg = NAN, n_cells = NAN;
   fig_option opts[] = {
+    {"n", "network of N x N cells, N even (default: paper 30, quick 10, smoke 6)", &n_cells},
     {"tol", "plateau drift tolerance over the window [1] (default: 0.01; smoke 0.02)", &tol},
     {"window", "plateau-test window [tau] (default: paper 50, quick 20, smoke 2)", &window},
     {"tmax", "end of the plateau search [tau] (default: paper 1e4, quick 100, smoke 4)", &tmax},
@@ -294,13 +295,22 @@ int main(int argc, char **argv)
   i = fig_parse(&a, argc, argv, "fig5",
                 "paper Fig. 5 / Fig. 8 / Table II: steady states under simple shear vs noise; "
                 "fits mu_s, k1, k3",
-                nreal, opts, 4);
+                nreal, opts, 5);
   if (i != 0) return fig_finish(&a, i > 0 ? 0 : 1);
   defaults(&p, a.scale);
   if (!isnan(tol)) p.so.tol = tol;
   if (!isnan(window)) p.so.window = window;
   if (!isnan(tmax)) p.so.t_max = tmax;
   if (!isnan(tavg)) p.so.t_avg = tavg;
+  if (!isnan(n_cells)) {
+    if (!(n_cells >= 4 && n_cells <= 1000 && n_cells == floor(n_cells) &&
+          fmod(n_cells, 2.0) == 0.0)) {
+      fprintf(stderr, "fig5: error: --n needs an even whole number of cells from 4 to 1000, not %g\n",
+              n_cells);
+      return fig_finish(&a, 1);
+    }
+    p.n = (int)n_cells;
+  }
   if (!(p.so.tol > 0) || !(p.so.window > 0) || !(p.so.t_max >= p.so.window) ||
       !(p.so.t_avg >= STEADY_BATCHES * p.so.sample_dt)) {
     fprintf(stderr, "fig5: error: need tol > 0, window > 0, tmax >= window, tavg >= %g\n",
