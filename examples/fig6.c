@@ -22,6 +22,52 @@
 #include "figcommon.h"
 #include "pureshear.h"
 
+/* The paper does not say how its fit was made (which observables, times
+ * and weights). How far the nonlinear parameters move under other
+ * reasonable choices, each refitted from `best` with its own jackknife
+ * SE: rows NAME_VARIANT of the fit table. */
+static int fit_variants(fig_tsv *t, const vx_continuum_model *best, const pureshear_set *set)
+{
+  static const struct {
+    const char *name, *what;
+    int unit_weights, q_only;
+    double t_end;
+  } var[] = {
+    {"unit_weights", "unit weights instead of the ensemble SE", 1, 0, 0.0},
+    {"shear_only", "only the samples of the shear phase, t <= 6 tau", 0, 0, 6.0},
+    {"q_only", "Q_xx alone (no stress; mu_s not fitted)", 0, 1, 0.0},
+  };
+  size_t v, j;
+  int g;
+  printf("the nonlinear fit under other choices (SE: jackknife):\n");
+  for (v = 0; v < sizeof var / sizeof var[0]; v++) {
+    pureshear_set vs[2];
+    vx_continuum_model m = *best;
+    vx_continuum_fit_result f;
+    double se[VX_FIT_MAX_PARAMS];
+    char name[64];
+    for (g = 0; g < 2; g++) {
+      vs[g] = set[g];
+      vs[g].unit_weights = var[v].unit_weights;
+      vs[g].q_only = var[v].q_only;
+      vs[g].t_end = var[v].t_end;
+    }
+    if (pureshear_fit(&m, &f, 0, vs, 2, -1, -1) != VX_OK) {
+      fprintf(stderr, "fig6: note: the fit variant %s failed: %s\n", var[v].name, vx_last_error());
+      continue;
+    }
+    pureshear_jackknife(&m, &f, 0, vs, 2, se);
+    for (j = 0; j < f.n_params; j++) {
+      vx_continuum_param prm = f.param[j];
+      snprintf(name, sizeof name, "%s_%s", vx_continuum_param_name(prm), var[v].name);
+      pureshear_row(t, name, pureshear_param_value(&m, prm), se[j], NAN, var[v].what);
+    }
+    snprintf(name, sizeof name, "chi2_dof_%s", var[v].name);
+    pureshear_row(t, name, f.reduced_chi2, NAN, NAN, NULL);
+  }
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   fig_args a;
@@ -92,6 +138,7 @@ int main(int argc, char **argv)
     pureshear_row(t, name, pureshear_param_value(&lin, fitl.param[j]), fitl.std_error[j], NAN, NULL);
   }
   pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
+  if (fit_variants(t, &nl, set) != 0) goto done;
   if (fig_tsv_close(t) != 0) {
     t = NULL;
     goto done;

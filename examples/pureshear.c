@@ -289,15 +289,17 @@ static void series_free(series_buf *b)
 static int series_fill(series_buf *b, const pureshear_set *set, int skip)
 {
   const pureshear_params *p = set->p;
-  int ns = pureshear_samples(p), m = ns - 1, k, weights = set->n >= 3;
+  int ns = pureshear_samples(p), m = ns - 1, k, weights = set->n >= 3 && !set->unit_weights;
   double se, mean;
+  if (set->t_end > 0) /* samples k = 1 .. m at t = k sample_dt <= t_end */
+    while (m > 1 && (double)m * p->sample_dt > set->t_end + 1e-9) m--;
   b->t = malloc((size_t)5 * (size_t)m * sizeof *b->t);
   if (!b->t) return -1;
   b->q = b->t + m;
   b->q_se = b->q + m;
   b->s = b->q_se + m;
   b->s_se = b->s + m;
-  for (k = 1; k < ns; k++) {
+  for (k = 1; k <= m; k++) {
     b->t[k - 1] = (double)k * p->sample_dt;
     b->q[k - 1] = mean_skip(set, skip, k, PS_FIT_Q);
     b->s[k - 1] = mean_skip(set, skip, k, PS_STRESS_XX);
@@ -316,9 +318,9 @@ static int series_fill(series_buf *b, const pureshear_set *set, int skip)
   b->series.count = (size_t)m;
   b->series.t = b->t;
   b->series.q_xx = b->q;
-  b->series.stress_xx = b->s;
+  b->series.stress_xx = set->q_only ? NULL : b->s;
   b->series.q_xx_sigma = weights ? b->q_se : NULL;
-  b->series.stress_xx_sigma = weights ? b->s_se : NULL;
+  b->series.stress_xx_sigma = weights && !set->q_only ? b->s_se : NULL;
   return 0;
 }
 
@@ -490,6 +492,9 @@ int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
     set[g].p = &p[g];
     set[g].results = res[g];
     set[g].n = a->realizations;
+    set[g].unit_weights = 0;
+    set[g].q_only = 0;
+    set[g].t_end = 0.0;
   }
   return 0;
 }

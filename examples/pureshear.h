@@ -90,11 +90,16 @@ void pureshear_mean_se(const pureshear_params *p, const double *results, int n, 
 
 /* ------------------------------------------------- continuum fits --- */
 
-/** One pure-shear sweep with its results, as data of a continuum fit. */
+/** One pure-shear sweep with its results, as data of a continuum fit.
+ *  The last three fields choose a variant of the fit (pureshear_fit); all
+ *  zero, as pureshear_run_rates() sets them, is the default fit. */
 typedef struct {
   const pureshear_params *p;
   const double *results;  /**< n * pureshear_result_size(p) */
   int n;                  /**< realizations */
+  int unit_weights;       /**< 1: unit weights instead of the ensemble SE */
+  int q_only;             /**< 1: fit Q_xx alone (no stress, so mu_s is not fitted) */
+  double t_end;           /**< > 0: fit only the samples at t <= t_end [tau] */
 } pureshear_set;
 
 /** Run (or load) the sweeps at rates[0..n_rates-1] with the defaults of
@@ -111,7 +116,8 @@ int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
  *  Sigma~_xx of the sets (samples after t = 0; t = 0 gives q0), weighted
  *  by their standard errors over realizations (unit weights with fewer
  *  than 3 realizations, whose SE estimate is too unreliable to weight by:
- *  with 2 its relative error is ~70%). Realization `skip` of set `skip_set` is left out
+ *  with 2 its relative error is ~70%), or the variant the sets' fields
+ *  unit_weights, q_only and t_end choose. Realization `skip` of set `skip_set` is left out
  *  of the means (-1: none; the weights always use every realization).
  *  `free` = OR of VX_PARAM_BIT (0: the library's default set). Returns
  *  the vx_status of vx_continuum_fit_series (VX_ERR_NOMEM on allocation
