@@ -487,7 +487,12 @@ int fig_tsv_close(fig_tsv *t)
 void fig_fit_row(fig_tsv *t, const char *name, double value, double se, double paper,
                  double paper_se)
 {
-  if (t) fprintf(t->f, "%s\t%.10g\t%.10g\t%.10g\t%.10g\n", name, value, se, paper, paper_se);
+  /* a value that could not be fitted is missing: NA, as in every data row
+   * (docs/figures.md); se, paper and paper_se are nan when unknown */
+  if (t && isfinite(value))
+    fprintf(t->f, "%s\t%.10g\t%.10g\t%.10g\t%.10g\n", name, value, se, paper, paper_se);
+  else if (t)
+    fprintf(t->f, "%s\tNA\t%.10g\t%.10g\t%.10g\n", name, se, paper, paper_se);
   printf("  %s = %.4g +- %.2g   (paper: ", name, value, se);
   if (isnan(paper)) printf("none)\n");
   else if (isnan(paper_se)) printf("%.4g)\n", paper);

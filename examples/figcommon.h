@@ -96,7 +96,8 @@ void fig_tsv_columns(fig_tsv *t, ...);
 int fig_tsv_close(fig_tsv *t);
 
 /** One fit-result row `name value se paper_value paper_se` (NAN where
- *  unknown) into a fit TSV whose columns are
+ *  unknown; a non-finite value, i.e. a failed fit, is written as NA, the
+ *  missing-value marker of the data rows) into a fit TSV whose columns are
  *  parameter, value, se, paper, paper_se; also prints it to stdout as
  *  "  name = value +- se   (paper: ...)". */
 void fig_fit_row(fig_tsv *t, const char *name, double value, double se, double paper,
