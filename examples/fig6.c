@@ -26,7 +26,7 @@
  * and weights). How far the nonlinear parameters move under other
  * reasonable choices, each refitted from `best` with its own jackknife
  * SE: rows NAME_VARIANT of the fit table. */
-static int fit_variants(fig_tsv *t, const vx_continuum_model *best, const pureshear_set *set)
+static void fit_variants(fig_tsv *t, const vx_continuum_model *best, const pureshear_set *set)
 {
   static const struct {
     const char *name, *what;
@@ -34,7 +34,7 @@ static int fit_variants(fig_tsv *t, const vx_continuum_model *best, const puresh
     double t_end;
   } var[] = {
     {"unit_weights", "unit weights instead of the ensemble SE", 1, 0, 0.0},
-    {"shear_only", "only the samples of the shear phase, t <= 6 tau", 0, 0, 6.0},
+    {"shear_only", "only the samples of the shear phase (t <= shear_time)", 0, 0, -1.0},
     {"q_only", "Q_xx alone (no stress; mu_s not fitted)", 0, 1, 0.0},
   };
   size_t v, j;
@@ -50,7 +50,8 @@ static int fit_variants(fig_tsv *t, const vx_continuum_model *best, const puresh
       vs[g] = set[g];
       vs[g].unit_weights = var[v].unit_weights;
       vs[g].q_only = var[v].q_only;
-      vs[g].t_end = var[v].t_end;
+      /* t_end < 0: the end of the shear phase of the run */
+      vs[g].t_end = var[v].t_end < 0 ? set[g].p->shear_time : var[v].t_end;
     }
     if (pureshear_fit(&m, &f, 0, vs, 2, -1, -1) != VX_OK) {
       fprintf(stderr, "fig6: note: the fit variant %s failed: %s\n", var[v].name, vx_last_error());
@@ -65,7 +66,6 @@ static int fit_variants(fig_tsv *t, const vx_continuum_model *best, const puresh
     snprintf(name, sizeof name, "chi2_dof_%s", var[v].name);
     pureshear_row(t, name, f.reduced_chi2, NAN, NAN, NULL);
   }
-  return 0;
 }
 
 int main(int argc, char **argv)
@@ -138,7 +138,7 @@ int main(int argc, char **argv)
     pureshear_row(t, name, pureshear_param_value(&lin, fitl.param[j]), fitl.std_error[j], NAN, NULL);
   }
   pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
-  if (fit_variants(t, &nl, set) != 0) goto done;
+  fit_variants(t, &nl, set);
   if (fig_tsv_close(t) != 0) {
     t = NULL;
     goto done;

@@ -6,8 +6,11 @@
 # at --scale paper as `mpirun -np RANKS` with one thread per rank, into DIR
 # (default paper/). MPI ranks, not threads: on one node K processes do ~20%
 # more work per CPU second than one process with K threads
-# (docs/figures.md, "Threads or processes"); the data are bitwise the same.
-# Without mpirun it falls back to one process with RANKS threads.
+# (docs/figures.md, "Threads or processes"), and ranks are bitwise
+# reproducible. Without mpirun it falls back to one process with RANKS
+# threads (not bitwise reproducible with Debian's serial OpenBLAS:
+# docs/reliability.md, "Threads"). A relative DIR is taken from the
+# directory the script is called from.
 #
 # Every sweep resumes from DIR/runs/: kill this script at any time and run
 # it again with the same arguments to continue. Realization results are
@@ -22,6 +25,7 @@
 # time. Exit status 0 only if every program succeeded.
 set -euo pipefail
 
+caller=$(pwd)
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 out=paper
@@ -31,13 +35,17 @@ while getopts "o:n:h" opt; do
   o) out=$OPTARG ;;
   n) ranks=$OPTARG ;;
   h)
-    sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
     exit 0
     ;;
   *) exit 1 ;;
   esac
 done
 shift $((OPTIND - 1))
+case $out in
+/*) ;;
+*) out=$caller/$out ;;
+esac
 figs=("$@")
 if [ "${#figs[@]}" -eq 0 ]; then
   figs=(fig2 fig1 fig4 fig6 fig3 fig7 fig9 fig5)
