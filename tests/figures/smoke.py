@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Smoke test of one figure program: smoke.py NAME PROGRAM [ARGS...]
 
-Runs `PROGRAM --scale smoke --out TMPDIR --threads 2 [ARGS...]` in a fresh
+Runs `PROGRAM --scale smoke --out TMPDIR --threads 1 [ARGS...]` in a fresh
 temporary directory (under the current directory), then the checks of
 check.py on TMPDIR. Programs listed in check.RERUN are run a second time
 on the same directory: the second run must take every finished
@@ -41,7 +41,12 @@ def main(argv):
         return 2
     name, prog, extra = argv[1], argv[2], argv[3:]
     out = tempfile.mkdtemp(prefix="smoke-%s-" % name, dir=os.getcwd())
-    cmd = [prog, "--scale", "smoke", "--out", out, "--threads", "2"] + extra
+    # One thread: the rerun checks compare a recomputed realization with the
+    # first run bitwise, and realizations computed concurrently in threads
+    # are not bitwise reproducible with Debian's serial OpenBLAS
+    # (docs/reliability.md, "Threads"; a flaky fig5 failure). The threaded
+    # runner is covered by fig3-mpi (2 threads) and test_threads.
+    cmd = [prog, "--scale", "smoke", "--out", out, "--threads", "1"] + extra
     errors = []
     rc, log = run([prog, "--help"])
     if rc != 0 or "usage:" not in log:
