@@ -35,7 +35,8 @@ while getopts "o:n:h" opt; do
   o) out=$OPTARG ;;
   n) ranks=$OPTARG ;;
   h)
-    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
+    # the comment block at the top of this file, without a fixed line range
+    awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"
     exit 0
     ;;
   *) exit 1 ;;
