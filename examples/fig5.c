@@ -23,8 +23,8 @@
  *                    ~0.3);
  * and fig5.png (examples/plots/fig5.gp).
  *
- * Usage: fig5 [--scale smoke|quick|paper] [--n N] [--tol DRIFT] [--window TAU]
- *             [--tmax TAU] [--tavg TAU] [common options] */
+ * Usage: fig5 [--scale smoke|quick|paper] [--n N] [--dl D] [--tol DRIFT]
+ *             [--window TAU] [--tmax TAU] [--tavg TAU] [common options] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -273,9 +273,11 @@ static void describe(fig_tsv *t, const fig5_params *p, int R)
 int main(int argc, char **argv)
 {
   fig_args a;
-  double tol = NAN, window = NAN, tmax = NAN, tavg = NAN, n_cells = NAN;
+  double tol = NAN, window = NAN, tmax = NAN, tavg = NAN, n_cells = NAN, dl_only = NAN;
   fig_option opts[] = {
     {"n", "network of N x N cells, N even (default: paper 30, quick 10, smoke 6)", &n_cells},
+    {"dl", "run only the noise level DeltaLambda/Lambda0 = D, a row of Table II: 0.2, 0.25, "
+           "0.3, 0.35, 0.4 or 0.5 (default: the scale's levels)", &dl_only},
     {"tol", "plateau drift tolerance over the window [1] (default: 0.01; smoke 0.02)", &tol},
     {"window", "plateau-test window [tau] (default: paper 50, quick 20, smoke 2)", &window},
     {"tmax", "end of the plateau search [tau] (default: paper 1e4, quick 100, smoke 4)", &tmax},
@@ -295,7 +297,7 @@ int main(int argc, char **argv)
   i = fig_parse(&a, argc, argv, "fig5",
                 "paper Fig. 5 / Fig. 8 / Table II: steady states under simple shear vs noise; "
                 "fits mu_s, k1, k3",
-                nreal, opts, 5);
+                nreal, opts, (int)(sizeof opts / sizeof opts[0]));
   if (i != 0) return fig_finish(&a, i > 0 ? 0 : 1);
   defaults(&p, a.scale);
   if (!isnan(tol)) p.so.tol = tol;
@@ -310,6 +312,17 @@ int main(int argc, char **argv)
       return fig_finish(&a, 1);
     }
     p.n = (int)n_cells;
+  }
+  if (!isnan(dl_only)) {
+    double k1_paper, k3_paper;
+    table2(dl_only, &k1_paper, &k3_paper);
+    if (isnan(k1_paper)) {
+      fprintf(stderr, "fig5: error: --dl needs a row of Table II (0.2, 0.25, 0.3, 0.35, 0.4 or "
+                      "0.5), not %g\n", dl_only);
+      return fig_finish(&a, 1);
+    }
+    p.n_dl = 1;
+    p.dl[0] = dl_only;
   }
   if (!(p.so.tol > 0) || !(p.so.window > 0) || !(p.so.t_max >= p.so.window) ||
       !(p.so.t_avg >= STEADY_BATCHES * p.so.sample_dt)) {

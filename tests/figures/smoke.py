@@ -7,7 +7,8 @@ check.py on TMPDIR. Programs listed in check.RERUN are run a second time
 on the same directory: the second run must take every finished
 realization from OUT/runs/ and write the same data rows.
 Every program must also answer --help (exit 0, a usage text) and reject
-an unknown option (exit 1). A RERUN program is then run a third time after
+an unknown option (exit 1), and the values listed in BAD_VALUES for it
+(exit 1 with an error message naming the option). A RERUN program is then run a third time after
 one of its result files was truncated: it must notice, recompute that
 realization and again write the same data.
 Exit status 0 on success, 1 on failure (the directory is then kept and
@@ -24,6 +25,12 @@ import time
 sys.dont_write_bytecode = True  # keep the source tree clean (no __pycache__)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check  # noqa: E402
+
+
+# Option values a program must reject before it computes anything.
+BAD_VALUES = {
+    "fig5": [["--n", "5"], ["--dl", "0.45"]],  # odd N; not a row of Table II
+}
 
 
 def run(cmd):
@@ -54,6 +61,11 @@ def main(argv):
     rc, log = run([prog, "--no-such-option", "1"])
     if rc != 1:
         errors.append("%s --no-such-option: exit status %d, expected 1" % (name, rc))
+    for bad in BAD_VALUES.get(name, []):
+        rc, log = run([prog, "--scale", "smoke", "--out", out] + bad)
+        if rc != 1 or "error: " + bad[0] not in log:
+            errors.append("%s %s: exit status %d, expected 1 and an error naming %s"
+                          % (name, " ".join(bad), rc, bad[0]))
     rc, log = run(cmd)
     if rc != 0:
         errors.append("%s exited with status %d" % (name, rc))
