@@ -544,11 +544,17 @@ int main(int argc, char **argv)
 
   /* --- fig5_fit.tsv --- */
   {
-    double dlc = NAN, pk1, pk3;
+    double dlc = NAN, dlc_se = NAN, pk1, pk3;
     char name[64];
     for (d = 0; d + 1 < p.n_dl; d++)
       if (!isnan(k1[d]) && !isnan(k1[d + 1]) && (k1[d] < 0) != (k1[d + 1] < 0)) {
-        dlc = p.dl[d] + (p.dl[d + 1] - p.dl[d]) * (0 - k1[d]) / (k1[d + 1] - k1[d]);
+        /* zero of the line through (dl_a, k1_a), (dl_b, k1_b); SE by linear
+         * propagation of the two (independent) k1 SEs:
+         * d dlc / d k1_a = -w k1_b / D^2, d dlc / d k1_b = w k1_a / D^2,
+         * with w = dl_b - dl_a and D = k1_b - k1_a */
+        double a1 = k1[d], b1 = k1[d + 1], w = p.dl[d + 1] - p.dl[d], D = b1 - a1;
+        dlc = p.dl[d] + w * (0 - a1) / D;
+        dlc_se = w * hypot(b1 * k1se[d], a1 * k1se[d + 1]) / (D * D);
         break;
       }
     t = fig_tsv_open(&a, "fig5_fit.tsv",
@@ -566,9 +572,9 @@ int main(int argc, char **argv)
                                                 "levels fitted (no dl_c row)"
                                               : "linear interpolation of k1 between the first "
                                                 "pair of adjacent noise levels where its sign "
-                                                "changes");
+                                                "changes; SE propagated from their k1 SEs");
     fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
-    printf("fig5: %d x %d, %d noise levels x %d rates x %d realization(s), %s scale, %.1f s "
+    printf("fig5: %d x %d, %d noise level(s) x %d rates x %d realization(s), %s scale, %.1f s "
            "wall for the sweep\n",
            p.n, p.n, p.n_dl, p.n_rate, R, fig_scale_name(a.scale), wall);
     fig_fit_row(t, "mu_s", mu, mu_se, 0.44, NAN);
@@ -579,10 +585,11 @@ int main(int argc, char **argv)
       snprintf(name, sizeof name, "k3_dl%.2f", p.dl[d]);
       fig_fit_row(t, name, k3[d], k3se[d], pk3, NAN);
     }
-    if (!isnan(dlc)) fig_fit_row(t, "dl_c", dlc, NAN, 0.3, NAN);
+    if (!isnan(dlc)) fig_fit_row(t, "dl_c", dlc, dlc_se, 0.3, NAN);
     if (fig_tsv_close(t) != 0) goto fail;
     printf("  k1 changes sign: %s", isnan(dlc) ? "no" : "yes");
-    if (!isnan(dlc)) printf(" near DeltaLambda/Lambda0 = %.3f (paper ~0.3)", dlc);
+    if (!isnan(dlc))
+      printf(" near DeltaLambda/Lambda0 = %.3f +- %.3f (paper ~0.3)", dlc, dlc_se);
     printf("\n");
     {
       int nf = 0;
