@@ -7,10 +7,10 @@ check.py on TMPDIR. Programs listed in check.RERUN are run a second time
 on the same directory: the second run must take every finished
 realization from OUT/runs/ and write the same data rows.
 Every program must also answer --help (exit 0, a usage text) and reject
-an unknown option (exit 1), and the values listed in BAD_VALUES for it
-(exit 1 with an error message naming the option). A RERUN program is then run a third time after
-one of its result files was truncated: it must notice, recompute that
-realization and again write the same data.
+an unknown option (exit 1) and the option values listed for it in
+BAD_VALUES (exit 1, an error message naming the option). A RERUN program
+is then run a third time after one of its result files was truncated: it
+must notice, recompute that realization and again write the same data.
 Exit status 0 on success, 1 on failure (the directory is then kept and
 named); the program's own output is shown.
 """
