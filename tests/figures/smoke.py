@@ -8,9 +8,10 @@ on the same directory: the second run must take every finished
 realization from OUT/runs/ and write the same data rows.
 Every program must also answer --help (exit 0, a usage text) and reject
 an unknown option (exit 1) and the option values listed for it in
-BAD_VALUES (exit 1, an error message naming the option). A RERUN program
-is then run a third time after one of its result files was truncated: it
-must notice, recompute that realization and again write the same data.
+BAD_VALUES (exit 1, an error message naming the option, nothing written
+to the output directory). A RERUN program is then run a third time after
+one of its result files was truncated: it must notice, recompute that
+realization and again write the same data.
 Exit status 0 on success, 1 on failure (the directory is then kept and
 named); the program's own output is shown.
 """
@@ -66,6 +67,9 @@ def main(argv):
         if rc != 1 or "error: " + bad[0] not in log:
             errors.append("%s %s: exit status %d, expected 1 and an error naming %s"
                           % (name, " ".join(bad), rc, bad[0]))
+        if os.listdir(out):
+            errors.append("%s %s: wrote %s before rejecting the value"
+                          % (name, " ".join(bad), ", ".join(sorted(os.listdir(out)))))
     rc, log = run(cmd)
     if rc != 0:
         errors.append("%s exited with status %d" % (name, rc))
