@@ -22,6 +22,15 @@ static double now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this process: the rate that does not depend on the load of a
+ * shared machine (tau per CPU second) */
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 typedef struct {
   long steps, iterations, factorizations, analyses, pcg, substeps;
   double s_total, s_assembly, s_analysis, s_factorize, s_solve;
@@ -53,8 +62,8 @@ int main(int argc, char **argv)
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
   double tol = 0, noise = 0.06;
-  int frozen = 0;
-  double tau = 100, shear = 0, t0, wall, tt, tb, ts, tp, to;
+  int frozen = 0, pcg = -1;
+  double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to;
   unsigned long seed = 1;
   vx_network *net;
   vx_protocol *p;
@@ -73,6 +82,7 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--tol") && i + 1 < argc) tol = atof(argv[++i]);
     else if (!strcmp(argv[i], "--noise") && i + 1 < argc) noise = atof(argv[++i]);
     else if (!strcmp(argv[i], "--frozen")) frozen = 1;
+    else if (!strcmp(argv[i], "--pcg") && i + 1 < argc) pcg = atoi(argv[++i]);
     else {
       printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged] "
              "[--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] [--frozen]\n", argv[0]);
@@ -91,6 +101,7 @@ int main(int argc, char **argv)
   if (tol > 0) o.solver.force_tolerance = tol;
   o.delta_lambda = noise;
   o.topology = !frozen;
+  if (pcg >= 0) o.solver.max_pcg_iterations = pcg;
   if (vx_protocol_create(&p, net, &o) != VX_OK) {
     fprintf(stderr, "%s\n", vx_last_error());
     return 1;
@@ -105,6 +116,7 @@ int main(int argc, char **argv)
          ordering == VX_ORDERING_METIS ? "METIS" : "AMD", reuse ? " (reused)" : "",
          o.solver.force_tolerance);
   t0 = now();
+  c0 = cpu_now();
   for (i = 0; i < (int)(tau + 0.5); i++) {
     st = vx_protocol_advance(p, 1.0);
     if (st != VX_OK) {
@@ -116,11 +128,14 @@ int main(int argc, char **argv)
               vx_protocol_time(p) / (now() - t0));
   }
   wall = now() - t0;
+  cpu = cpu_now() - c0;
   fprintf(stderr, "\n");
   vx_protocol_counts(p, &c);
   vx_protocol_timing(p, &tt, &tb, &ts, &tp, &to);
   printf("simulated %.1f tau in %.2f s: %.2f tau per wall second (%.2f ms per step)\n",
          vx_protocol_time(p), wall, vx_protocol_time(p) / wall, 1e3 * wall / (double)tot.steps);
+  printf("CPU %.2f s: %.3f tau per CPU second (%.2f ms CPU per step)\n", cpu,
+         vx_protocol_time(p) / cpu, 1e3 * cpu / (double)tot.steps);
   printf("split: tensions %.1f%%, box %.1f%%, solver %.1f%%, topology %.1f%%, observers %.1f%%, "
          "other %.1f%%\n",
          100 * tt / wall, 100 * tb / wall, 100 * ts / wall, 100 * tp / wall, 100 * to / wall,

@@ -11,8 +11,9 @@
 
 #define VX_CHECKPOINT_MAGIC "libvertex-checkpoint"
 /* format 2 adds the "dynamics" line; format 1 files (without it) load with
- * the quasistatic defaults */
-#define VX_CHECKPOINT_FORMAT 2
+ * the quasistatic defaults; format 3 stores the solver's preconditioner
+ * ("precond") instead of the matrix of its factor ("factor") */
+#define VX_CHECKPOINT_FORMAT 3
 #define VX_RNG_NAME "mt19937"
 
 static void vx__topology_options_print(FILE *f, const vx_topology_options *t)
@@ -72,13 +73,9 @@ static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
   for (i = 0; i < n; i++) fprintf(f, "%02x", state[i]);
   fputc('\n', f);
   {
-    /* the matrix behind the solver's lagged factor, for a bitwise restart */
-    size_t nnz;
-    const double *vals;
-    double tau;
-    vx__solver_factor_export(p->solver, &nnz, &vals, &tau);
-    fprintf(f, "factor %zu %a\n", nnz, tau);
-    for (i = 0; i < nnz; i++) fprintf(f, "%a%c", vals[i], (i % 8 == 7 || i + 1 == nnz) ? '\n' : ' ');
+    /* the solver's lagged factor (as a preconditioner), for a bitwise restart */
+    vx_status st = vx__solver_state_print(f, p->solver);
+    if (st != VX_OK) return st;
   }
   /* pending merges of the topology module (they classify later splits) */
   fprintf(f, "merges %zu\n", p->net->n_merges);
@@ -130,8 +127,8 @@ static int vx__hexval(char c)
 /* Parse the protocol section into p (fields) and o (options). */
 static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
                                       vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
-                                      double **fvals, size_t *fn, double *ftau, long **merges,
-                                      size_t *nm)
+                                      vx__pc_saved *pcs, double **fvals, size_t *fn, double *ftau,
+                                      long **merges, size_t *nm)
 {
   vx_status st;
   long mode, seed;
@@ -225,14 +222,19 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
   }
   r->p += 2 * n;
   *rng_n = n;
-  if ((st = vx__read_keyword(r, "factor")) != VX_OK ||
-      (st = vx__read_size(r, "factor size", (size_t)(r->end - r->p) / 4, fn)) != VX_OK ||
-      (st = vx__read_double(r, "factor shift", ftau)) != VX_OK)
-    return st;
-  *fvals = vx__malloc_array(*fn ? *fn : 1, sizeof(double));
-  if (!*fvals) return vx__fail(VX_ERR_NOMEM, "out of memory reading the stored factor");
-  for (i = 0; i < *fn; i++)
-    if ((st = vx__read_double(r, "factor value", &(*fvals)[i])) != VX_OK) return st;
+  if (version >= 3) {
+    if ((st = vx__pc_parse(r, pcs)) != VX_OK) return st;
+  } else {
+    /* formats 1-2: the matrix of a factor of the network's own pattern */
+    if ((st = vx__read_keyword(r, "factor")) != VX_OK ||
+        (st = vx__read_size(r, "factor size", (size_t)(r->end - r->p) / 4, fn)) != VX_OK ||
+        (st = vx__read_double(r, "factor shift", ftau)) != VX_OK)
+      return st;
+    *fvals = vx__malloc_array(*fn ? *fn : 1, sizeof(double));
+    if (!*fvals) return vx__fail(VX_ERR_NOMEM, "out of memory reading the stored factor");
+    for (i = 0; i < *fn; i++)
+      if ((st = vx__read_double(r, "factor value", &(*fvals)[i])) != VX_OK) return st;
+  }
   if ((st = vx__read_keyword(r, "merges")) != VX_OK ||
       (st = vx__read_size(r, "pending merge count", (size_t)(r->end - r->p) / 6, nm)) != VX_OK)
     return st;
@@ -252,6 +254,7 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   double *fvals = NULL, ftau = 0;
   long *merges = NULL;
   size_t nm = 0;
+  vx__pc_saved pcs;
   vx_reader r;
   vx_protocol tmp, *p = NULL;
   vx_protocol_options o;
@@ -265,6 +268,7 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   if ((st = vx__slurp(path, &data, &size)) != VX_OK) return st;
   vx__reader_init(&r, data, size);
   memset(&tmp, 0, sizeof tmp);
+  memset(&pcs, 0, sizeof pcs);
   if (!vx__read_token(&r) || strcmp(r.tok, VX_CHECKPOINT_MAGIC) != 0) {
     st = vx__fail(VX_ERR_FORMAT, "%s: line %ld: not a libvertex checkpoint", path, r.line);
     goto done;
@@ -275,8 +279,8 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
                   ver, VX_CHECKPOINT_FORMAT);
     goto done;
   }
-  if ((st = vx__checkpoint_parse(&r, ver, &tmp, &o, &rng_state, &rng_n, &fvals, &fn, &ftau, &merges,
-                                  &nm)) != VX_OK)
+  if ((st = vx__checkpoint_parse(&r, ver, &tmp, &o, &rng_state, &rng_n, &pcs, &fvals, &fn, &ftau,
+                                  &merges, &nm)) != VX_OK)
     goto done;
   if ((st = vx__network_parse(&r, &net)) != VX_OK) goto done;
   if ((st = vx__protocol_validate(&o)) != VX_OK) {
@@ -296,7 +300,13 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
     goto done;
   }
   memcpy(gsl_rng_state(p->rng), rng_state, rng_n);
-  if (fn > 0 && (st = vx__solver_factor_import(p->solver, net, fn, fvals, ftau)) != VX_OK) {
+  if (ver < 3 && fn > 0) {
+    /* an older checkpoint: its factor was of the network's own pattern */
+    if ((st = vx__solver_factor_values_import(p->solver, net, fn, fvals, ftau)) != VX_OK) {
+      st = vx__fail(st == VX_ERR_NOMEM ? st : VX_ERR_FORMAT, "%s: %s", path, vx_last_error());
+      goto done;
+    }
+  } else if ((st = vx__solver_state_import(p->solver, net, &pcs)) != VX_OK) {
     st = vx__fail(st == VX_ERR_NOMEM ? st : VX_ERR_FORMAT, "%s: %s", path, vx_last_error());
     goto done;
   }
@@ -325,6 +335,7 @@ done:
   vx__free(rng_state);
   vx__free(fvals);
   vx__free(merges);
+  vx__pc_saved_free(&pcs);
   vx__free(data);
   return st;
 }

@@ -5,6 +5,7 @@ vx_sources = files(
   'energy.c',
   'io.c',
   'newton.c',
+  'precond.c',
   'solver.c',
   'fire.c',
   'gslmin.c',

@@ -36,6 +36,7 @@ static vx_status vx__cholmod_status(vx_solver *s, const char *what)
 
 void vx__newton_free(vx_solver *s)
 {
+  vx__pc_free(&s->pc, s->cm_started ? &s->cm : NULL);
   if (s->cm_started) {
     if (s->L) cholmod_free_factor(&s->L, &s->cm);
     if (s->A) cholmod_free_sparse(&s->A, &s->cm);
@@ -47,13 +48,12 @@ void vx__newton_free(vx_solver *s)
     s->cm_started = 0;
   }
   vx__hessian_pattern_free(&s->pat);
-  vx__free(s->factor_values);
-  s->factor_values = NULL;
   s->factor_ok = 0;
   vx__free(s->perm);
   s->perm = NULL;
   s->perm_n = 0;
   s->pat_hash = 0;
+  s->L_hash = 0;
 }
 
 static vx_status vx__newton_start(vx_solver *s)
@@ -69,18 +69,22 @@ static vx_status vx__newton_start(vx_solver *s)
   return VX_OK;
 }
 
-/* Symbolic analysis of the current pattern, with the chosen ordering. */
-static vx_status vx__newton_analyze(vx_solver *s, vx_relax_stats *st)
+/* Symbolic analysis of the current pattern, with the chosen ordering. The
+ * preconditioner borrows L, so it becomes invalid. */
+static vx_status vx__newton_analyze(vx_solver *s, cholmod_sparse *A, vx_relax_stats *st)
 {
   double t0 = vx__now();
   size_t n = s->pat.ndof;
   s->factor_ok = 0;
+  s->pc.valid = 0;
+  s->pc.L = NULL;
+  s->L_hash = 0;
   if (s->L) cholmod_free_factor(&s->L, &s->cm);
   s->cm.nmethods = 1;
   s->cm.postorder = 1;
   if (s->opt.reuse_ordering && s->perm && s->perm_n == n) {
     s->cm.method[0].ordering = CHOLMOD_GIVEN;
-    s->L = cholmod_analyze_p(s->A, s->perm, NULL, 0, &s->cm);
+    s->L = cholmod_analyze_p(A, s->perm, NULL, 0, &s->cm);
   } else {
     switch (s->opt.ordering) {
     case VX_ORDERING_METIS: s->cm.method[0].ordering = CHOLMOD_METIS; break;
@@ -89,16 +93,17 @@ static vx_status vx__newton_analyze(vx_solver *s, vx_relax_stats *st)
     case VX_ORDERING_AMD:
     default: s->cm.method[0].ordering = CHOLMOD_AMD; break;
     }
-    s->L = cholmod_analyze(s->A, &s->cm);
+    s->L = cholmod_analyze(A, &s->cm);
     if (!s->L && s->opt.ordering == VX_ORDERING_METIS) {
       /* METIS not compiled into this CHOLMOD: AMD */
       s->cm.method[0].ordering = CHOLMOD_AMD;
-      s->L = cholmod_analyze(s->A, &s->cm);
+      s->L = cholmod_analyze(A, &s->cm);
     }
   }
   st->seconds_analysis += vx__now() - t0;
   if (!s->L) return vx__cholmod_status(s, "cholmod_analyze");
   st->analyses++;
+  s->L_hash = s->pat_hash;
   if (s->L->Perm) {
     int *q = vx__realloc_array(s->perm, n, sizeof(int));
     if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory saving the ordering");
@@ -109,7 +114,9 @@ static vx_status vx__newton_analyze(vx_solver *s, vx_relax_stats *st)
   return VX_OK;
 }
 
-/* Make the pattern, matrix and analysis match the network's topology. */
+/* Make the pattern and matrix match the network's topology. The analysis
+ * and factor of an earlier topology are kept: they precondition the new
+ * one through the slot map (precond.h) until a refactorization. */
 static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats *st)
 {
   unsigned long long h = vx__topology_hash(net);
@@ -117,7 +124,6 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
   size_t n = 2 * net->nv;
   if (s->A && s->pat_hash == h && s->pat.ndof == n) return VX_OK;
   s->factor_ok = 0;
-  if (s->L) cholmod_free_factor(&s->L, &s->cm);
   if (s->A) cholmod_free_sparse(&s->A, &s->cm);
   s->pat_hash = 0;
   {
@@ -131,11 +137,6 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
   if (!s->A) return vx__cholmod_status(s, "cholmod_allocate_sparse");
   memcpy(s->A->p, s->pat.colptr, (n + 1) * sizeof(int));
   memcpy(s->A->i, s->pat.rowind, s->pat.nnz * sizeof(int));
-  {
-    double *fv = vx__realloc_array(s->factor_values, s->pat.nnz, sizeof(double));
-    if (!fv) return vx__fail(VX_ERR_NOMEM, "out of memory for the factor copy");
-    s->factor_values = fv;
-  }
   if (!s->B || s->B->nrow != n) {
     if (s->B) cholmod_free_dense(&s->B, &s->cm);
     if (s->X) cholmod_free_dense(&s->X, &s->cm);
@@ -144,17 +145,24 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
     s->B = cholmod_zeros(n, 1, CHOLMOD_REAL, &s->cm);
     if (!s->B) return vx__cholmod_status(s, "cholmod_zeros");
   }
-  if ((r = vx__newton_analyze(s, st)) != VX_OK) return r;
   s->pat_hash = h;
   return VX_OK;
 }
 
-/* Factorize H + tau I. Returns 1 if positive definite, 0 if not, -1 on a
- * CHOLMOD error (status set). */
-static int vx__newton_factor(vx_solver *s, double tau, vx_relax_stats *st, vx_status *err)
+/* Factorize H + tau I (analysing the current pattern first if L is of an
+ * earlier topology). Returns 1 if positive definite (L then also becomes
+ * the preconditioner's new base), 0 if not, -1 on an error (*err set). */
+static int vx__newton_factor(vx_solver *s, const vx_network *net, double tau,
+                             vx_relax_stats *st, vx_status *err)
 {
-  double beta[2] = {tau, 0}, t0 = vx__now();
-  int ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
+  double beta[2] = {tau, 0}, t0;
+  int ok;
+  if (!s->L || s->L_hash != s->pat_hash || s->L->n != s->pat.ndof) {
+    if ((*err = vx__newton_analyze(s, s->A, st)) != VX_OK) return -1;
+  }
+  s->pc.valid = 0;
+  t0 = vx__now();
+  ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
   st->seconds_factorize += vx__now() - t0;
   st->factorizations++;
   s->factor_ok = 0;
@@ -164,8 +172,9 @@ static int vx__newton_factor(vx_solver *s, double tau, vx_relax_stats *st, vx_st
     return -1;
   }
   s->factor_ok = 1;
-  s->factor_tau = tau;
-  memcpy(s->factor_values, s->A->x, s->pat.nnz * sizeof(double));
+  if ((*err = vx__pc_reset(&s->pc, &s->cm, s->L, net, &s->pat, s->A->x, tau, s->pat_hash)) !=
+      VX_OK)
+    return -1;
   return 1;
 }
 
@@ -296,8 +305,17 @@ static double vx__negative_curvature(vx_solver *s, vx_network *net, double tau,
 /* Inexact Newton step with a lagged factor: solve (H + sigma I) x = b
  * (b mean-free) by conjugate gradients preconditioned with the last
  * Cholesky factor, to relative residual eta. Returns 1 on success, 0 when
- * CG meets non-positive curvature or needs more than maxit iterations (the
- * caller refactors), -1 on a CHOLMOD error. */
+ * CG needs more than maxit iterations, 2 when it meets non-positive
+ * curvature (the caller refactors), -1 on a CHOLMOD error. */
+static vx_status vx__newton_precondition(vx_solver *s, const double *r, double *z,
+                                         vx_relax_stats *st)
+{
+  double t0 = vx__now();
+  vx_status e = vx__pc_apply(&s->pc, &s->cm, r, z);
+  st->seconds_solve += vx__now() - t0;
+  return e;
+}
+
 static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, double sigma,
                           double eta, int maxit, vx_relax_stats *st, vx_status *err)
 {
@@ -309,7 +327,7 @@ static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, d
   memcpy(r, b, n * sizeof(double));
   bn = sqrt(vx__dot(n, b, b));
   if (bn == 0) return 1;
-  if ((*err = vx__newton_solve(s, r, z, n, st)) != VX_OK) return -1;
+  if ((*err = vx__newton_precondition(s, r, z, st)) != VX_OK) return -1;
   vx__remove_mean(nv, z);
   memcpy(p, z, n * sizeof(double));
   rz = vx__dot(n, r, z);
@@ -321,7 +339,7 @@ static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, d
     st->seconds_solve += vx__now() - t0;
     st->pcg_iterations++;
     pq = vx__dot(n, p, q);
-    if (!(pq > 0)) return 0; /* non-positive curvature: needs a shifted factor */
+    if (!(pq > 0)) return 2; /* non-positive curvature: needs a shifted factor */
     alpha = rz / pq;
     for (i = 0; i < n; i++) {
       x[i] += alpha * p[i];
@@ -329,7 +347,7 @@ static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, d
     }
     rn = sqrt(vx__dot(n, r, r));
     if (rn <= eta * bn) return 1;
-    if ((*err = vx__newton_solve(s, r, z, n, st)) != VX_OK) return -1;
+    if ((*err = vx__newton_precondition(s, r, z, st)) != VX_OK) return -1;
     vx__remove_mean(nv, z);
     rz1 = vx__dot(n, r, z);
     beta = rz1 / rz;
@@ -339,32 +357,95 @@ static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, d
   return 0;
 }
 
-void vx__solver_factor_export(const vx_solver *s, size_t *nnz, const double **values,
-                              double *tau)
+vx_status vx__solver_state_print(FILE *f, const vx_solver *s)
 {
-  *nnz = (s->factor_ok && s->opt.lagged_factor) ? s->pat.nnz : 0;
-  *values = s->factor_values;
-  *tau = s->factor_tau;
+  if (!s->opt.lagged_factor || !s->pc.valid) {
+    fprintf(f, "precond 0\n");
+    return VX_OK;
+  }
+  return vx__pc_print(f, &s->pc);
 }
 
-vx_status vx__solver_factor_import(vx_solver *s, const vx_network *net, size_t nnz,
-                                   const double *values, double tau)
+vx_status vx__solver_state_import(vx_solver *s, const vx_network *net, const vx__pc_saved *sv)
 {
   vx_relax_stats st;
   vx_status r;
-  int pd;
+  cholmod_sparse *A0;
+  double beta[2];
+  size_t ns;
+  int ok;
   memset(&st, 0, sizeof st);
   if ((r = vx__solver_work(s, net->nv)) != VX_OK) return r;
+  if ((r = vx__newton_start(s)) != VX_OK) return r;
+  if ((r = vx__newton_prepare(s, net, &st)) != VX_OK) return r;
+  if (!sv->valid) return VX_OK;
+  /* refactor exactly the stored base matrix, then replay the captures */
+  ns = 2 * sv->nslot;
+  A0 = cholmod_allocate_sparse(ns, ns, sv->bnnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
+  if (!A0) return vx__cholmod_status(s, "cholmod_allocate_sparse");
+  memcpy(A0->p, sv->colptr, (ns + 1) * sizeof(int));
+  memcpy(A0->i, sv->rowind, sv->bnnz * sizeof(int));
+  memcpy(A0->x, sv->val, sv->bnnz * sizeof(double));
+  r = vx__newton_analyze(s, A0, &st);
+  if (r == VX_OK) {
+    beta[0] = sv->tau0;
+    beta[1] = 0;
+    ok = cholmod_factorize_p(A0, beta, NULL, 0, s->L, &s->cm);
+    if (!ok || s->cm.status < 0)
+      r = s->cm.status == CHOLMOD_NOT_POSDEF
+              ? vx__fail(VX_ERR_FORMAT, "stored preconditioner matrix is not positive definite")
+              : vx__cholmod_status(s, "cholmod_factorize_p");
+    else if (s->cm.status == CHOLMOD_NOT_POSDEF || s->L->minor < s->L->n)
+      r = vx__fail(VX_ERR_FORMAT, "stored preconditioner matrix is not positive definite");
+  }
+  cholmod_free_sparse(&A0, &s->cm);
+  if (r != VX_OK) return r;
+  s->L_hash = sv->base_hash;
+  s->factor_ok = 0;
+  return vx__pc_restore(&s->pc, &s->cm, s->L, sv);
+}
+
+vx_status vx__solver_factor_values_import(vx_solver *s, const vx_network *net, size_t nnz,
+                                          const double *values, double tau)
+{
+  vx_relax_stats st;
+  vx__pc_saved sv;
+  vx_status r;
+  size_t v;
+  memset(&st, 0, sizeof st);
+  memset(&sv, 0, sizeof sv);
   if ((r = vx__newton_start(s)) != VX_OK) return r;
   if ((r = vx__newton_prepare(s, net, &st)) != VX_OK) return r;
   if (nnz != s->pat.nnz)
     return vx__fail(VX_ERR_FORMAT, "stored factor has %zu entries, the network's Hessian %zu",
                     nnz, s->pat.nnz);
-  memcpy(s->A->x, values, nnz * sizeof(double));
-  pd = vx__newton_factor(s, tau, &st, &r);
-  if (pd < 0) return r;
-  if (!pd) return vx__fail(VX_ERR_FORMAT, "stored factor matrix is not positive definite");
-  return VX_OK;
+  /* the base is the network's own pattern, every vertex in its own slot */
+  sv.valid = 1;
+  sv.nslot = net->nv;
+  sv.bnnz = nnz;
+  sv.nv = net->nv;
+  sv.tau0 = tau;
+  sv.hash = sv.base_hash = s->pat_hash;
+  sv.colptr = s->pat.colptr;
+  sv.rowind = s->pat.rowind;
+  sv.val = (double *)values;
+  sv.slot_pos = net->pos;
+  sv.slot_vid = vx__malloc_array(net->nv ? net->nv : 1, sizeof(long));
+  sv.vslot = vx__malloc_array(net->nv ? net->nv : 1, sizeof(int));
+  sv.log_start = vx__calloc(1, sizeof(size_t));
+  if (!sv.slot_vid || !sv.vslot || !sv.log_start) {
+    r = vx__fail(VX_ERR_NOMEM, "out of memory importing a stored factor");
+  } else {
+    for (v = 0; v < net->nv; v++) {
+      sv.slot_vid[v] = net->vid[v];
+      sv.vslot[v] = (int)v;
+    }
+    r = vx__solver_state_import(s, net, &sv);
+  }
+  vx__free(sv.slot_vid);
+  vx__free(sv.vslot);
+  vx__free(sv.log_start);
+  return r;
 }
 
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
@@ -416,12 +497,12 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       if (s->opt.saddle_check == 1 && !indefinite &&
           !(st->fallbacks & ~VX_FALLBACK_ROUNDOFF))
         break;
-      pd = vx__newton_factor(s, sigma_min, st, &r);
+      pd = vx__newton_factor(s, net, sigma_min, st, &r);
       if (pd < 0) return r;
       if (pd) break;
       /* find the shift that makes it definite, then the direction */
       tau = VX_NEWTON_SHIFT_RESTART * meandiag;
-      while ((pd = vx__newton_factor(s, tau, st, &r)) == 0 &&
+      while ((pd = vx__newton_factor(s, net, tau, st, &r)) == 0 &&
              tau < VX_NEWTON_SHIFT_MAX * meandiag)
         tau *= 4;
       if (pd < 0) return r;
@@ -446,8 +527,17 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
     vx__remove_mean(nv, s->gtmp);
     pd = 0;
-    if (s->opt.lagged_factor && s->factor_ok && s->opt.max_pcg_iterations > 0 &&
-        tau <= 4 * s->factor_tau) {
+    if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
+        tau <= 4 * s->pc.tau0) {
+      /* the factor of an earlier topology, through the slot map */
+      int rebuild = 0;
+      double t0 = vx__now();
+      r = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
+      st->seconds_analysis += vx__now() - t0;
+      if (r != VX_OK) return r;
+    }
+    if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
+        tau <= 4 * s->pc.tau0) {
       /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
        * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
        * be smaller than what brings the force below the tolerance, since
@@ -458,11 +548,15 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       double eta = fmin(0.1, fmax(fmx, VX_NEWTON_FORCING_SAFETY * ftol / fmx));
       pd = vx__newton_pcg(s, nv, s->gtmp, p, tau, eta, s->opt.max_pcg_iterations, st, &r);
       if (pd < 0) return r;
+      if (pd == 2) {
+        indefinite = 1;
+        pd = 0;
+      }
     }
     if (!pd) {
       /* factorize H + tau I, growing tau on NOT_POSDEF (solver.md step 2) */
       for (;;) {
-        pd = vx__newton_factor(s, tau, st, &r);
+        pd = vx__newton_factor(s, net, tau, st, &r);
         if (pd < 0) return r;
         if (pd) break;
         st->fallbacks |= VX_FALLBACK_SHIFT;
@@ -474,7 +568,9 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
         why = "Hessian shift exceeded its limit";
         goto fire_fallback;
       }
-      if (tau > sigma_min) indefinite = 1;
+      /* (a factorization that succeeded at a Levenberg-Marquardt shift says
+       * nothing about the curvature at the minimum: only a failed one, or
+       * non-positive curvature in CG, triggers the saddle check) */
       if ((r = vx__newton_solve(s, s->gtmp, p, n, st)) != VX_OK) return r;
     }
     vx__remove_mean(nv, p);
@@ -483,7 +579,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     if (!(slope < 0)) {
       tau = fmax(4 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
       st->fallbacks |= VX_FALLBACK_SHIFT;
-      s->factor_ok = 0; /* force a fresh, shifted factorization */
+      s->pc.valid = 0; /* force a fresh, shifted factorization */
       continue;
     }
     /* step cap, then backtracking Armijo line search on W (steps 3-4) */

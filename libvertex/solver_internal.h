@@ -6,6 +6,7 @@
 #include <suitesparse/cholmod.h>
 
 #include "energy.h"
+#include "precond.h"
 
 struct vx_solver {
   vx_solver_options opt;
@@ -16,14 +17,16 @@ struct vx_solver {
   int cm_started;
   vx_hessian_pattern pat;
   unsigned long long pat_hash; /* fingerprint of the topology the pattern is for */
-  cholmod_sparse *A;
-  cholmod_factor *L;
+  cholmod_sparse *A;            /* the current Hessian (pattern of pat) */
+  cholmod_factor *L;            /* analysis / factor, of the topology L_hash */
+  unsigned long long L_hash;
   cholmod_dense *B, *X, *Y, *E; /* cholmod_solve2 workspaces */
   int *perm;                    /* last fill-reducing permutation (reuse_ordering) */
-  int factor_ok;                /* L holds a valid positive definite factor of this pattern */
-  double *factor_values;        /* the matrix values L was computed from (nnz) ... */
-  double factor_tau;            /* ... and its shift: restores L bitwise after a checkpoint */
+  int factor_ok;                /* L holds a positive definite factor of A as it is now */
   size_t perm_n;
+  /* the lagged factor as a preconditioner, kept across topology changes:
+   * it owns the matrix L was computed from (for checkpoints) */
+  vx_precond pc;
 
   /* bonds already shorter than stop_bond_length when the relaxation
    * started (they do not stop it; nb flags, valid while short_skip_on) */
@@ -68,12 +71,13 @@ vx_status vx__relax_gsl(vx_solver *s, vx_network *net, vx_relax_stats *st, int c
 void vx__newton_free(vx_solver *s);
 
 /* The lagged factor makes a relaxation depend on the solver's history. For
- * bitwise restarts a checkpoint stores the matrix the current factor was
- * computed from; importing it refactors exactly that matrix. export
- * returns n = 0 when there is no valid factor. */
-void vx__solver_factor_export(const vx_solver *s, size_t *nnz, const double **values,
-                              double *tau);
-vx_status vx__solver_factor_import(vx_solver *s, const vx_network *net, size_t nnz,
-                                   const double *values, double tau);
+ * bitwise restarts a checkpoint stores the preconditioner (its base matrix,
+ * slots and captured rows); importing it refactors exactly that matrix and
+ * replays the captures. */
+vx_status vx__solver_state_print(FILE *f, const vx_solver *s);
+vx_status vx__solver_state_import(vx_solver *s, const vx_network *net, const vx__pc_saved *sv);
+/* Checkpoint formats 1-2: the matrix of a factor of the network's own pattern. */
+vx_status vx__solver_factor_values_import(vx_solver *s, const vx_network *net, size_t nnz,
+                                          const double *values, double tau);
 
 #endif

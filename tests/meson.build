@@ -25,6 +25,7 @@ vx_unit_tests = {
   # reliability (issue 9, docs/reliability.md)
   'numeric': [['test_numeric.c'], [vx_test_dep_internal], 120],
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
+  'precond': [['test_precond.c'], [vx_test_dep_internal, cholmod_dep], 120],
 }
 
 # tests/data: stored inputs of regression tests (tests/data/README.md)
