@@ -7,7 +7,9 @@
  * analyses, PCG iterations) and the event counts.
  *
  * Usage: bench_protocol [--n 30] [--tau 100] [--shear 0] [--seed 1]
- *                       [--no-lagged] */
+ *                       [--no-lagged] [--pcg N] [--warm T]
+ * --warm T runs T tau before the timed part (the stationary state instead of
+ * the start from hexagons); rates are given per wall and per CPU second. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,7 +63,7 @@ int main(int argc, char **argv)
 {
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
-  double tol = 0, noise = 0.06;
+  double tol = 0, noise = 0.06, warm = 0;
   int frozen = 0, pcg = -1;
   double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to;
   unsigned long seed = 1;
@@ -83,9 +85,11 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--noise") && i + 1 < argc) noise = atof(argv[++i]);
     else if (!strcmp(argv[i], "--frozen")) frozen = 1;
     else if (!strcmp(argv[i], "--pcg") && i + 1 < argc) pcg = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--warm") && i + 1 < argc) warm = atof(argv[++i]);
     else {
       printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged] "
-             "[--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] [--frozen]\n", argv[0]);
+             "[--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] [--frozen] [--pcg N] "
+             "[--warm T]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -107,6 +111,11 @@ int main(int argc, char **argv)
     return 1;
   }
   if (shear > 0) vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, shear);
+  if (warm > 0 && vx_protocol_advance(p, warm) != VX_OK) {
+    /* untimed: the stationary state, not the start from hexagons */
+    fprintf(stderr, "warm-up: %s\n", vx_last_error());
+    return 1;
+  }
   memset(&tot, 0, sizeof tot);
   vx_protocol_set_observer(p, count, &tot);
   printf("# libvertex %s bench_protocol: %dx%d, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
@@ -133,9 +142,10 @@ int main(int argc, char **argv)
   vx_protocol_counts(p, &c);
   vx_protocol_timing(p, &tt, &tb, &ts, &tp, &to);
   printf("simulated %.1f tau in %.2f s: %.2f tau per wall second (%.2f ms per step)\n",
-         vx_protocol_time(p), wall, vx_protocol_time(p) / wall, 1e3 * wall / (double)tot.steps);
+         vx_protocol_time(p) - warm, wall, (vx_protocol_time(p) - warm) / wall,
+         1e3 * wall / (double)tot.steps);
   printf("CPU %.2f s: %.3f tau per CPU second (%.2f ms CPU per step)\n", cpu,
-         vx_protocol_time(p) / cpu, 1e3 * cpu / (double)tot.steps);
+         (vx_protocol_time(p) - warm) / cpu, 1e3 * cpu / (double)tot.steps);
   printf("split: tensions %.1f%%, box %.1f%%, solver %.1f%%, topology %.1f%%, observers %.1f%%, "
          "other %.1f%%\n",
          100 * tt / wall, 100 * tb / wall, 100 * ts / wall, 100 * tp / wall, 100 * to / wall,
@@ -155,6 +165,7 @@ int main(int argc, char **argv)
          "tau)\n",
          c.t1, c.t1_reverted, c.extrusions, c.divisions,
          (double)c.t1 / (double)vx_network_cell_count(net) / vx_protocol_time(p));
+  /* (counts and the T1 rate include the warm-up) */
   vx_protocol_destroy(p);
   vx_network_destroy(net);
   return 0;

@@ -7,14 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Unit nematic of the active stress, P = [[cos 2psi, sin 2psi],
- * [sin 2psi, -cos 2psi]] (paper Eq. 7). */
-static void vx__active_nematic(const vx_network *net, double *pc, double *ps)
-{
-  *pc = cos(2.0 * net->mech.psi);
-  *ps = sin(2.0 * net->mech.psi);
-}
-
 /* Area and perimeter of cell c from its edge vectors (shoelace relative to
  * the first vertex). */
 static void vx__cell_AL(const vx_network *net, size_t c, double *A, double *L)
@@ -32,28 +24,49 @@ static void vx__cell_AL(const vx_network *net, size_t c, double *A, double *L)
   *L = p;
 }
 
-double vx__energy(const vx_network *net)
+double vx__cell_energy(const vx_network *net, size_t c, double *area)
 {
-  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  double A, L;
+  vx__cell_AL(net, c, &A, &L);
+  if (area) *area = A;
+  /* paper Eq. 1: area elasticity and perimeter contractility */
+  return 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
+         0.5 * net->cGamma[c] * L * L;
+}
+
+double vx__bond_energy(const vx_network *net, size_t b, double pc, double ps)
+{
+  double l[2], W, Sa = net->mech.Sigma_a;
+  vx__bond_vector(net, (int)b, l);
+  /* paper Eq. 1: line tension */
+  W = net->tension[b] * sqrt(l[0] * l[0] + l[1] * l[1]);
+  /* paper Eq. 7: -(1/2) A Sigma_ij G_ij summed over cells equals
+   * -Sigma_a sum_b l^T P l (each bond in two cells) */
+  if (Sa != 0) W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+  return W;
+}
+
+double vx__energy_checked(const vx_network *net, int *positive)
+{
+  double W = 0, pc, ps, A;
   size_t c, b;
   vx__active_nematic(net, &pc, &ps);
+  *positive = 1;
   for (c = 0; c < net->nc; c++) {
-    double A, L;
-    vx__cell_AL(net, c, &A, &L);
-    /* paper Eq. 1: area elasticity and perimeter contractility */
-    W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
-         0.5 * net->cGamma[c] * L * L;
+    W += vx__cell_energy(net, c, &A);
+    if (!(A > 0)) *positive = 0;
   }
-  for (b = 0; b < net->nb; b++) {
-    double l[2];
-    vx__bond_vector(net, (int)b, l);
-    /* paper Eq. 1: line tension */
-    W += net->tension[b] * sqrt(l[0] * l[0] + l[1] * l[1]);
-    /* paper Eq. 7: -(1/2) A Sigma_ij G_ij summed over cells equals
-     * -Sigma_a sum_b l^T P l (each bond in two cells) */
-    if (Sa != 0)
-      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
-  }
+  for (b = 0; b < net->nb; b++) W += vx__bond_energy(net, b, pc, ps);
+  return W;
+}
+
+double vx__energy(const vx_network *net)
+{
+  double W = 0, pc, ps;
+  size_t c, b;
+  vx__active_nematic(net, &pc, &ps);
+  for (c = 0; c < net->nc; c++) W += vx__cell_energy(net, c, NULL);
+  for (b = 0; b < net->nb; b++) W += vx__bond_energy(net, b, pc, ps);
   return W;
 }
 
@@ -285,130 +298,160 @@ done:
 /* ---------------------------------------------------------------------- */
 /* Hessian assembly                                                        */
 
+double vx__cell_block(const vx_network *net, size_t c, int gauss_newton, double *blk,
+                      double *grad, double *dA)
+{
+  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k, a, bb, N = 2 * n;
+  double A, L, K = net->cK[c], Gm = net->cGamma[c], cA, cL, lp[2], lk[2], ep[2], lpn, W;
+  double *dL = dA + N;
+  vx__cell_AL(net, c, &A, &L);
+  /* paper Eq. 1: area elasticity and perimeter contractility */
+  W = 0.5 * K * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * Gm * L * L;
+  cA = K * (A - net->cA0[c]);
+  cL = Gm * L;
+  memset(blk, 0, N * N * sizeof(double));
+  vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
+  lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
+  ep[0] = lp[0] / lpn;
+  ep[1] = lp[1] / lpn;
+  for (k = 0; k < n; k++) {
+    int e = net->cell_edge[s + k];
+    size_t kn = (k + 1 == n) ? 0 : k + 1;
+    double ln, ek[2], M[3];
+    vx__edge_vector(net, e, lk);
+    ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+    ek[0] = lk[0] / ln;
+    ek[1] = lk[1] / ln;
+    dA[2 * k] = 0.5 * (lp[1] + lk[1]);
+    dA[2 * k + 1] = -0.5 * (lp[0] + lk[0]);
+    dL[2 * k] = ep[0] - ek[0];
+    dL[2 * k + 1] = ep[1] - ek[1];
+    /* second derivative of the perimeter: (I - e e^T)/l on edge k */
+    M[0] = (1 - ek[0] * ek[0]) / ln;
+    M[1] = -ek[0] * ek[1] / ln;
+    M[2] = (1 - ek[1] * ek[1]) / ln;
+    {
+      size_t r0 = 2 * k, r1 = 2 * kn;
+      double f = cL; /* Gamma L d2L (PSD for L > 0: kept in Gauss-Newton) */
+      blk[r0 * N + r0] += f * M[0];
+      blk[r0 * N + r0 + 1] += f * M[1];
+      blk[(r0 + 1) * N + r0] += f * M[1];
+      blk[(r0 + 1) * N + r0 + 1] += f * M[2];
+      blk[r1 * N + r1] += f * M[0];
+      blk[r1 * N + r1 + 1] += f * M[1];
+      blk[(r1 + 1) * N + r1] += f * M[1];
+      blk[(r1 + 1) * N + r1 + 1] += f * M[2];
+      blk[r0 * N + r1] -= f * M[0];
+      blk[r0 * N + r1 + 1] -= f * M[1];
+      blk[(r0 + 1) * N + r1] -= f * M[1];
+      blk[(r0 + 1) * N + r1 + 1] -= f * M[2];
+      blk[r1 * N + r0] -= f * M[0];
+      blk[r1 * N + r0 + 1] -= f * M[1];
+      blk[(r1 + 1) * N + r0] -= f * M[1];
+      blk[(r1 + 1) * N + r0 + 1] -= f * M[2];
+      if (!gauss_newton) {
+        /* K (A - A0) d2A: d2A/dx_k dy_{k+1} = +1/2, d2A/dy_k dx_{k+1} = -1/2 */
+        double h = 0.5 * cA;
+        blk[r0 * N + r1 + 1] += h;
+        blk[(r1 + 1) * N + r0] += h;
+        blk[(r0 + 1) * N + r1] -= h;
+        blk[r1 * N + r0 + 1] -= h;
+      }
+    }
+    lp[0] = lk[0];
+    lp[1] = lk[1];
+    ep[0] = ek[0];
+    ep[1] = ek[1];
+  }
+  /* the Gauss-Newton parts K dA dA^T + Gamma dL dL^T */
+  for (a = 0; a < N; a++) {
+    grad[a] = cA * dA[a] + cL * dL[a];
+    for (bb = 0; bb < N; bb++) blk[a * N + bb] += K * dA[a] * dA[bb] + Gm * dL[a] * dL[bb];
+  }
+  return W;
+}
+
+double vx__bond_block(const vx_network *net, size_t b, double pc, double ps, int gauss_newton,
+                      double f[2], double Hb[4])
+{
+  double l[2], len, lam = net->tension[b], e0, e1, W, Sa = net->mech.Sigma_a;
+  vx__bond_vector(net, (int)b, l);
+  len = sqrt(l[0] * l[0] + l[1] * l[1]);
+  e0 = l[0] / len;
+  e1 = l[1] / len;
+  /* paper Eq. 1: line tension */
+  W = lam * len;
+  f[0] = lam * e0;
+  f[1] = lam * e1;
+  /* Lambda d2l = Lambda (I - e e^T)/l */
+  {
+    double lh = (gauss_newton && lam < 0) ? 0 : lam / len;
+    Hb[0] = lh * (1 - e0 * e0);
+    Hb[1] = Hb[2] = -lh * e0 * e1;
+    Hb[3] = lh * (1 - e1 * e1);
+  }
+  if (Sa != 0) {
+    /* paper Eq. 7: -Sigma_a l^T P l per bond (each bond in two cells) */
+    W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+    f[0] -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
+    f[1] -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
+    if (!gauss_newton) {
+      /* d2/dl2 of -Sa l^T P l = -2 Sa P */
+      Hb[0] -= 2.0 * Sa * pc;
+      Hb[1] -= 2.0 * Sa * ps;
+      Hb[2] -= 2.0 * Sa * ps;
+      Hb[3] += 2.0 * Sa * pc;
+    }
+  }
+  return W;
+}
+
+/* Unit nematic of the active stress, P = [[cos 2psi, sin 2psi],
+ * [sin 2psi, -cos 2psi]] (paper Eq. 7). */
+void vx__active_nematic(const vx_network *net, double *pc, double *ps)
+{
+  *pc = cos(2.0 * net->mech.psi);
+  *ps = sin(2.0 * net->mech.psi);
+}
+
 double vx__hessian_assemble(const vx_network *net, vx_hessian_pattern *p, double *values,
                             double *g, int gauss_newton)
 {
-  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  double W = 0, pc, ps;
   size_t c, b;
   double *blk = p->scratch;
-  double *dA, *dL;
   vx__active_nematic(net, &pc, &ps);
   memset(values, 0, p->nnz * sizeof(double));
   memset(g, 0, 2 * net->nv * sizeof(double));
   for (c = 0; c < net->nc; c++) {
-    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k, a, bb, N = 2 * n;
-    double A, L, K = net->cK[c], Gm = net->cGamma[c], cA, cL, lp[2], lk[2], ep[2], lpn;
+    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, a, bb, N = 2 * n;
     const int *slot = p->cell_slot + p->cell_slot_start[c];
-    dA = blk + N * N;
-    dL = dA + N;
-    vx__cell_AL(net, c, &A, &L);
-    W += 0.5 * K * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * Gm * L * L;
-    cA = K * (A - net->cA0[c]);
-    cL = Gm * L;
-    memset(blk, 0, N * N * sizeof(double));
-    vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
-    lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
-    ep[0] = lp[0] / lpn;
-    ep[1] = lp[1] / lpn;
-    for (k = 0; k < n; k++) {
-      int e = net->cell_edge[s + k];
-      size_t kn = (k + 1 == n) ? 0 : k + 1;
-      double ln, ek[2], M[3];
-      vx__edge_vector(net, e, lk);
-      ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
-      ek[0] = lk[0] / ln;
-      ek[1] = lk[1] / ln;
-      dA[2 * k] = 0.5 * (lp[1] + lk[1]);
-      dA[2 * k + 1] = -0.5 * (lp[0] + lk[0]);
-      dL[2 * k] = ep[0] - ek[0];
-      dL[2 * k + 1] = ep[1] - ek[1];
-      /* second derivative of the perimeter: (I - e e^T)/l on edge k */
-      M[0] = (1 - ek[0] * ek[0]) / ln;
-      M[1] = -ek[0] * ek[1] / ln;
-      M[2] = (1 - ek[1] * ek[1]) / ln;
-      {
-        size_t r0 = 2 * k, r1 = 2 * kn;
-        double f = cL; /* Gamma L d2L (PSD for L > 0: kept in Gauss-Newton) */
-        blk[r0 * N + r0] += f * M[0];
-        blk[r0 * N + r0 + 1] += f * M[1];
-        blk[(r0 + 1) * N + r0] += f * M[1];
-        blk[(r0 + 1) * N + r0 + 1] += f * M[2];
-        blk[r1 * N + r1] += f * M[0];
-        blk[r1 * N + r1 + 1] += f * M[1];
-        blk[(r1 + 1) * N + r1] += f * M[1];
-        blk[(r1 + 1) * N + r1 + 1] += f * M[2];
-        blk[r0 * N + r1] -= f * M[0];
-        blk[r0 * N + r1 + 1] -= f * M[1];
-        blk[(r0 + 1) * N + r1] -= f * M[1];
-        blk[(r0 + 1) * N + r1 + 1] -= f * M[2];
-        blk[r1 * N + r0] -= f * M[0];
-        blk[r1 * N + r0 + 1] -= f * M[1];
-        blk[(r1 + 1) * N + r0] -= f * M[1];
-        blk[(r1 + 1) * N + r0 + 1] -= f * M[2];
-        if (!gauss_newton) {
-          /* K (A - A0) d2A: d2A/dx_k dy_{k+1} = +1/2, d2A/dy_k dx_{k+1} = -1/2 */
-          double h = 0.5 * cA;
-          blk[r0 * N + r1 + 1] += h;
-          blk[(r1 + 1) * N + r0] += h;
-          blk[(r0 + 1) * N + r1] -= h;
-          blk[r1 * N + r0 + 1] -= h;
-        }
-      }
-      lp[0] = lk[0];
-      lp[1] = lk[1];
-      ep[0] = ek[0];
-      ep[1] = ek[1];
-    }
+    double *grad = blk + N * N, *dA = grad + N;
+    W += vx__cell_block(net, c, gauss_newton, blk, grad, dA);
     for (a = 0; a < N; a++) {
       int v = vx__edge_from(net, net->cell_edge[s + a / 2]);
-      g[2 * v + (a & 1)] += cA * dA[a] + cL * dL[a];
+      g[2 * v + (a & 1)] += grad[a];
       for (bb = 0; bb < N; bb++) {
         int sl = slot[a * N + bb];
-        if (sl >= 0)
-          values[sl] += blk[a * N + bb] + K * dA[a] * dA[bb] + Gm * dL[a] * dL[bb];
+        if (sl >= 0) values[sl] += blk[a * N + bb];
       }
     }
   }
   for (b = 0; b < net->nb; b++) {
     int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1], a, bb;
-    double l[2], len, lam = net->tension[b], e0, e1, fx, fy, Hb[2][2], loc[4][4];
+    double f[2], Hb[4], loc[4][4];
     const int *slot = p->bond_slot + 16 * b;
-    vx__bond_vector(net, (int)b, l);
-    len = sqrt(l[0] * l[0] + l[1] * l[1]);
-    e0 = l[0] / len;
-    e1 = l[1] / len;
-    W += lam * len;
-    fx = lam * e0;
-    fy = lam * e1;
-    /* Lambda d2l = Lambda (I - e e^T)/l */
-    {
-      double lh = (gauss_newton && lam < 0) ? 0 : lam / len;
-      Hb[0][0] = lh * (1 - e0 * e0);
-      Hb[0][1] = Hb[1][0] = -lh * e0 * e1;
-      Hb[1][1] = lh * (1 - e1 * e1);
-    }
-    if (Sa != 0) {
-      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
-      fx -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
-      fy -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
-      if (!gauss_newton) {
-        /* d2/dl2 of -Sa l^T P l = -2 Sa P */
-        Hb[0][0] -= 2.0 * Sa * pc;
-        Hb[0][1] -= 2.0 * Sa * ps;
-        Hb[1][0] -= 2.0 * Sa * ps;
-        Hb[1][1] += 2.0 * Sa * pc;
-      }
-    }
-    g[2 * n] += fx;
-    g[2 * n + 1] += fy;
-    g[2 * m] -= fx;
-    g[2 * m + 1] -= fy;
+    W += vx__bond_block(net, b, pc, ps, gauss_newton, f, Hb);
+    g[2 * n] += f[0];
+    g[2 * n + 1] += f[1];
+    g[2 * m] -= f[0];
+    g[2 * m + 1] -= f[1];
     for (a = 0; a < 2; a++)
       for (bb = 0; bb < 2; bb++) {
-        loc[a][bb] = Hb[a][bb];
-        loc[2 + a][2 + bb] = Hb[a][bb];
-        loc[a][2 + bb] = -Hb[a][bb];
-        loc[2 + a][bb] = -Hb[a][bb];
+        loc[a][bb] = Hb[2 * a + bb];
+        loc[2 + a][2 + bb] = Hb[2 * a + bb];
+        loc[a][2 + bb] = -Hb[2 * a + bb];
+        loc[2 + a][bb] = -Hb[2 * a + bb];
       }
     for (a = 0; a < 4; a++)
       for (bb = 0; bb < 4; bb++)

@@ -24,6 +24,13 @@ typedef struct vx_hessian_pattern {
 
 /* W (paper Eqs. 1 and 7). */
 double vx__energy(const vx_network *net);
+/* W, and in *positive whether every cell area is positive (one pass for
+ * the line searches, which reject steps that invert a cell). */
+double vx__energy_checked(const vx_network *net, int *positive);
+/* The energy of one cell (area and perimeter terms; its signed area in
+ * *area if not NULL) and of one bond (line tension and active stress). */
+double vx__cell_energy(const vx_network *net, size_t c, double *area);
+double vx__bond_energy(const vx_network *net, size_t b, double pc, double ps);
 
 /* W and its gradient g (2 nv). Returns W. */
 double vx__energy_gradient(const vx_network *net, double *g);
@@ -39,6 +46,20 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
  * and return W. The pattern must match the network's topology. */
 double vx__hessian_assemble(const vx_network *net, vx_hessian_pattern *p, double *values,
                             double *g, int gauss_newton);
+
+/* The terms of one cell (paper Eq. 1, area and perimeter): returns its
+ * energy, fills the dense Hessian block blk (N x N row-major, N = 2 n for
+ * an n-sided cell, local dof 2k + x/y of its k-th vertex in edge order),
+ * the gradient grad (N), and uses dA (2 N scratch). gauss_newton drops the
+ * indefinite K (A - A0) d2A part. */
+double vx__cell_block(const vx_network *net, size_t c, int gauss_newton, double *blk,
+                      double *grad, double *dA);
+/* The terms of one bond (paper Eq. 1 line tension, Eq. 7 active stress):
+ * returns its energy, f = dW/dl (the force on its end n is -f), Hb the
+ * 2 x 2 block d2W/dl2 (row-major). (pc, ps) from vx__active_nematic. */
+double vx__bond_block(const vx_network *net, size_t b, double pc, double ps, int gauss_newton,
+                      double f[2], double Hb[4]);
+void vx__active_nematic(const vx_network *net, double *pc, double *ps);
 
 /* Virial stress (physics.md section 3). */
 void vx__stress(const vx_network *net, double s[4]);

@@ -6,6 +6,7 @@ vx_sources = files(
   'io.c',
   'newton.c',
   'precond.c',
+  'local.c',
   'solver.c',
   'fire.c',
   'gslmin.c',

@@ -25,6 +25,20 @@
 #define VX_NEWTON_INVERSE_ITER 30   /* inverse iterations for negative curvature */
 #define VX_NEWTON_FORCING_SAFETY 0.1 /* eta f_max reaches this fraction of the tolerance */
 #define VX_NEWTON_SADDLE_STEP 0.05  /* saddle escape: displacement / mean bond length */
+/* A lagged factor made at shift tau0 preconditions H + tau I up to
+ * tau = 4 tau0 + this * mean(H_ii): a shift far below the stiff modes
+ * changes the preconditioned spectrum by (1 + tau / lambda) only. */
+#define VX_NEWTON_PCG_SHIFT 1e-3
+/* Local relaxation (local.h): trigger ratio max force / rms force, seed
+ * threshold (fraction of the max force), seeds, rings, iterations, passes
+ * before one global iteration and in one relaxation. */
+#define VX_NEWTON_LOCAL_RATIO 10.0
+#define VX_NEWTON_LOCAL_SEED 0.2
+#define VX_NEWTON_LOCAL_SEEDS 8
+#define VX_NEWTON_LOCAL_RINGS 1
+#define VX_NEWTON_LOCAL_ITER 10
+#define VX_NEWTON_LOCAL_PASSES 3
+#define VX_NEWTON_LOCAL_TOTAL 12
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
 {
@@ -36,6 +50,7 @@ static vx_status vx__cholmod_status(vx_solver *s, const char *what)
 
 void vx__newton_free(vx_solver *s)
 {
+  vx__local_free(&s->local);
   vx__pc_free(&s->pc, s->cm_started ? &s->cm : NULL);
   if (s->cm_started) {
     if (s->L) cholmod_free_factor(&s->L, &s->cm);
@@ -223,7 +238,7 @@ static double vx__mean_bond(const vx_network *net)
   size_t b;
   for (b = 0; b < net->nb; b++) {
     vx__bond_vector(net, (int)b, l);
-    sum += hypot(l[0], l[1]);
+    sum += sqrt(l[0] * l[0] + l[1] * l[1]);
   }
   return net->nb ? sum / (double)net->nb : 1.0;
 }
@@ -252,7 +267,7 @@ static double vx__step_cap(const vx_network *net, const double *p, double frac, 
   double a = 1.0, lim = frac * lmean;
   size_t v, b;
   for (v = 0; v < net->nv; v++) {
-    double d = hypot(p[2 * v], p[2 * v + 1]);
+    double d = sqrt(p[2 * v] * p[2 * v] + p[2 * v + 1] * p[2 * v + 1]);
     if (d * a > lim) a = lim / d;
   }
   for (b = 0; lstop <= 0 && b < net->nb; b++) {
@@ -448,13 +463,51 @@ vx_status vx__solver_factor_values_import(vx_solver *s, const vx_network *net, s
   return r;
 }
 
+/* Local relaxation of the vertices that carry the residual when it is
+ * concentrated: max force above VX_NEWTON_LOCAL_RATIO times the rms force
+ * (the tension noise of one step gives a ratio of ~4 on 10^3 vertices).
+ * Seeds: the vertices with at least VX_NEWTON_LOCAL_SEED of the max force
+ * (at most VX_NEWTON_LOCAL_SEEDS), grown by one ring of cells; relaxed to
+ * the level of the background (2 rms, not below ftol). */
+static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g, double fmx,
+                                  double ftol, int *moved)
+{
+  size_t nv = net->nv, v, ns = 0;
+  double sum = 0, rms, lim = VX_NEWTON_LOCAL_SEED * fmx;
+  int seeds[VX_NEWTON_LOCAL_SEEDS];
+  double sf[VX_NEWTON_LOCAL_SEEDS];
+  *moved = 0;
+  if (nv == 0) return VX_OK;
+  for (v = 0; v < nv; v++) sum += g[2 * v] * g[2 * v] + g[2 * v + 1] * g[2 * v + 1];
+  rms = sqrt(sum / (double)nv);
+  if (!(fmx > VX_NEWTON_LOCAL_RATIO * rms)) return VX_OK;
+  for (v = 0; v < nv; v++) {
+    double f = sqrt(g[2 * v] * g[2 * v] + g[2 * v + 1] * g[2 * v + 1]);
+    size_t j;
+    if (!(f >= lim)) continue;
+    /* keep the largest ones, in decreasing order */
+    for (j = ns; j > 0 && sf[j - 1] < f; j--)
+      if (j < VX_NEWTON_LOCAL_SEEDS) {
+        seeds[j] = seeds[j - 1];
+        sf[j] = sf[j - 1];
+      }
+    if (j < VX_NEWTON_LOCAL_SEEDS) {
+      seeds[j] = (int)v;
+      sf[j] = f;
+      if (ns < VX_NEWTON_LOCAL_SEEDS) ns++;
+    }
+  }
+  return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
+                         fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, moved);
+}
+
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
   int max_iter = s->opt.max_iterations > 0 ? s->opt.max_iterations : VX_NEWTON_DEFAULT_ITER;
   double ftol = s->opt.force_tolerance, *x = net->pos, *g = s->g, *p = s->p, *x0 = s->x0;
   double tau = 0, sigma_min = 0, meandiag = 0, fbest = INFINITY, W = 0, fmx = INFINITY;
-  int it, ls_fail = 0, fallbacks = 0, indefinite = 0;
+  int it, ls_fail = 0, fallbacks = 0, indefinite = 0, local_total = 0;
   vx_status r;
   const char *why = "iteration limit reached";
 
@@ -472,6 +525,35 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       st->seconds_assembly += vx__now() - t0;
     }
     fmx = vx__max_force(nv, g);
+    if (local_total < VX_NEWTON_LOCAL_TOTAL && isfinite(fmx) && fmx >= ftol) {
+      /* a residual concentrated on a few vertices (a bond just split, a
+       * bond close to collapse) is nonlinear there: relax it locally
+       * first, so that the global step starts from a smooth residual */
+      int passes = 0, moved = 1;
+      while (moved && passes < VX_NEWTON_LOCAL_PASSES && local_total < VX_NEWTON_LOCAL_TOTAL) {
+        if ((r = vx__newton_local(s, net, g, fmx, ftol, &moved)) != VX_OK) return r;
+        if (!moved) break;
+        passes++;
+        local_total++;
+        if (s->opt.stop_bond_length > 0 &&
+            (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
+          st->iterations += it;
+          return vx__fail(VX_ERR_NOT_CONVERGED,
+                          "Newton: bond %ld became shorter than stop_bond_length %g in a local "
+                          "relaxation at iteration %d",
+                          st->short_bond, s->opt.stop_bond_length, it);
+        }
+        W = vx__energy_gradient(net, g);
+        fmx = vx__max_force(nv, g);
+        if (!(fmx >= ftol)) break;
+      }
+      if (passes > 0) {
+        double t0 = vx__now();
+        W = vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
+        st->seconds_assembly += vx__now() - t0;
+        fmx = vx__max_force(nv, g);
+      }
+    }
     if (!isfinite(W) || !isfinite(fmx)) {
       memcpy(x, s->xbest, n * sizeof(double));
       return vx__fail(VX_ERR_NUMERIC, "Newton: non-finite energy or force at iteration %d", it);
@@ -528,7 +610,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     vx__remove_mean(nv, s->gtmp);
     pd = 0;
     if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
-        tau <= 4 * s->pc.tau0) {
+        tau <= 4 * s->pc.tau0 + VX_NEWTON_PCG_SHIFT * meandiag) {
       /* the factor of an earlier topology, through the slot map */
       int rebuild = 0;
       double t0 = vx__now();
@@ -537,7 +619,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       if (r != VX_OK) return r;
     }
     if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
-        tau <= 4 * s->pc.tau0) {
+        tau <= 4 * s->pc.tau0 + VX_NEWTON_PCG_SHIFT * meandiag) {
       /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
        * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
        * be smaller than what brings the force below the tolerance, since
@@ -588,9 +670,10 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
     memcpy(x0, x, n * sizeof(double));
     alpha = cap;
     for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
-      int roundoff = fabs(alpha * slope) < VX_NEWTON_ROUNDOFF * DBL_EPSILON * fabs(W);
+      int roundoff = fabs(alpha * slope) < VX_NEWTON_ROUNDOFF * DBL_EPSILON * fabs(W), positive;
       for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
-      if (!(vx__min_cell_area(net, NULL) > 0)) continue;
+      Wt = vx__energy_checked(net, &positive);
+      if (!positive) continue;
       if (roundoff) {
         /* below round-off the energy cannot rank steps: accept on force */
         double ft;
@@ -602,7 +685,6 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
         }
         continue;
       }
-      Wt = vx__energy(net);
       if (Wt <= W + VX_NEWTON_ARMIJO * alpha * slope) break;
     }
     if (k == VX_NEWTON_MAX_BACKTRACK) {
@@ -638,7 +720,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
      * (step 5): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
     {
       double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
-      double act = vx__energy(net) - W;
+      double act = Wt - W;
       double rho = pred != 0 ? act / pred : 1;
       if (cap < 0.5 && k == 0 && !(s->opt.stop_bond_length > 0)) {
         /* the step cap, not the model, limited the step: a step this

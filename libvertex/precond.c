@@ -28,9 +28,18 @@ static void vx__pc_free_rows(vx_precond *pc)
   pc->bval = NULL;
 }
 
+static void vx__pc_rows_free(vx__pc_rows *r)
+{
+  vx__free(r->start);
+  vx__free(r->col);
+  vx__free(r->k);
+  memset(r, 0, sizeof *r);
+}
+
 void vx__pc_free(vx_precond *pc, cholmod_common *cm)
 {
   vx__pc_free_rows(pc);
+  vx__pc_rows_free(&pc->cur);
   vx__free(pc->slot_vid);
   vx__free(pc->slot_pos);
   vx__free(pc->vslot);
@@ -213,6 +222,7 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
   pc->ns = ns;
   if ((st = vx__pc_work(pc, cm, ns)) != VX_OK) return st;
   memset(pc->captured, 0, ns);
+  vx__pc_rows_free(&pc->cur);
   pc->tau0 = tau;
   return VX_OK;
 }
@@ -387,31 +397,19 @@ static size_t vx__pc_mrow_slots(const vx_precond *pc, size_t s, int *out)
   return m;
 }
 
-/* Current full Hessian rows in slot space (CSR over slot dofs), built from
- * the upper CSC pattern of the current network. */
-typedef struct {
-  size_t *start; /* ns + 1 */
-  int *col;
-  double *val;
-} vx__pc_rows;
-
-static void vx__pc_rows_free(vx__pc_rows *r)
-{
-  vx__free(r->start);
-  vx__free(r->col);
-  vx__free(r->val);
-}
-
-static vx_status vx__pc_current_rows(const vx_precond *pc, const vx_hessian_pattern *pat,
-                                     const double *values, vx__pc_rows *out)
+/* Index of the current Hessian's full rows in slot space (CSR over slot
+ * dofs; k = position of the entry in the solver's value array), built once
+ * per topology from the upper CSC pattern of the current network. */
+static vx_status vx__pc_current_rows(vx_precond *pc, const vx_hessian_pattern *pat)
 {
   size_t ns = pc->ns, nd = pat->ndof, nnz = pat->nnz, j, *fill;
-  memset(out, 0, sizeof *out);
+  vx__pc_rows *out = &pc->cur;
+  vx__pc_rows_free(out);
   out->start = vx__calloc(ns + 1, sizeof(size_t));
   out->col = vx__malloc_array(2 * nnz + 1, sizeof(int));
-  out->val = vx__malloc_array(2 * nnz + 1, sizeof(double));
+  out->k = vx__malloc_array(2 * nnz + 1, sizeof(int));
   fill = vx__malloc_array(ns + 1, sizeof(size_t));
-  if (!out->start || !out->col || !out->val || !fill) {
+  if (!out->start || !out->col || !out->k || !fill) {
     vx__free(fill);
     vx__pc_rows_free(out);
     return vx__pc_nomem("current rows");
@@ -434,10 +432,10 @@ static vx_status vx__pc_current_rows(const vx_precond *pc, const vx_hessian_patt
     for (k = pat->colptr[j]; k < pat->colptr[j + 1]; k++) {
       size_t i = (size_t)pat->rowind[k], si = VX_SLOTDOF(i);
       out->col[fill[si]] = (int)sj;
-      out->val[fill[si]++] = values[k];
+      out->k[fill[si]++] = k;
       if (i != j) {
         out->col[fill[sj]] = (int)si;
-        out->val[fill[sj]++] = values[k];
+        out->k[fill[sj]++] = k;
       }
     }
   }
@@ -446,14 +444,13 @@ static vx_status vx__pc_current_rows(const vx_precond *pc, const vx_hessian_patt
   for (j = 0; j < ns; j++) {
     size_t a, b;
     for (a = out->start[j] + 1; a < out->start[j + 1]; a++) {
-      int c = out->col[a];
-      double x = out->val[a];
+      int c = out->col[a], x = out->k[a];
       for (b = a; b > out->start[j] && out->col[b - 1] > c; b--) {
         out->col[b] = out->col[b - 1];
-        out->val[b] = out->val[b - 1];
+        out->k[b] = out->k[b - 1];
       }
       out->col[b] = c;
-      out->val[b] = x;
+      out->k[b] = x;
     }
   }
   vx__free(fill);
@@ -642,15 +639,16 @@ static vx_status vx__pc_capture(vx_precond *pc, cholmod_common *cm, size_t d, si
 
 /* Capture both dofs of slot s from the current rows (or as a decoupled
  * dormant slot that keeps its diagonal). */
-static vx_status vx__pc_capture_slot(vx_precond *pc, cholmod_common *cm, const vx__pc_rows *cur,
-                                     size_t s, double tau0)
+static vx_status vx__pc_capture_slot(vx_precond *pc, cholmod_common *cm, const double *values,
+                                     size_t s)
 {
   size_t c;
   vx_status st;
+  const vx__pc_rows *cur = &pc->cur;
   for (c = 0; c < 2; c++) {
     size_t d = 2 * s + c, n = cur->start[d + 1] - cur->start[d], k;
     const int *col = cur->col + cur->start[d];
-    double *val = cur->val + cur->start[d];
+    double *val = pc->wy;
     if (n == 0) {
       /* dormant: decoupled, with the diagonal M had */
       const int *mc;
@@ -665,11 +663,8 @@ static vx_status vx__pc_capture_slot(vx_precond *pc, cholmod_common *cm, const v
     }
     /* the base was factored with the shift tau0: the captured rows too */
     for (k = 0; k < n; k++)
-      if ((size_t)col[k] == d) val[k] += tau0;
-    st = vx__pc_capture(pc, cm, d, n, col, val);
-    for (k = 0; k < n; k++)
-      if ((size_t)col[k] == d) val[k] -= tau0;
-    if (st != VX_OK) return st;
+      val[k] = values[cur->k[cur->start[d] + k]] + ((size_t)col[k] == d ? pc->tau0 : 0);
+    if ((st = vx__pc_capture(pc, cm, d, n, col, val)) != VX_OK) return st;
   }
   return VX_OK;
 }
@@ -678,10 +673,9 @@ vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
                       const vx_hessian_pattern *pat, const double *values,
                       unsigned long long hash, int *rebuild)
 {
-  vx__pc_rows cur;
-  size_t ns = pc->nslot, s, npairs = 0, cap_pairs = 0, i;
+  size_t ns = pc->nslot, s, npairs = 0, cap_pairs = 0, i, nmark = 0;
   int *la = NULL, *lb = NULL, *pairs = NULL, *mark = NULL, *cnt = NULL;
-  vx_status st;
+  vx_status st = VX_OK;
   *rebuild = 0;
   if (!pc->valid) {
     *rebuild = 1;
@@ -693,7 +687,10 @@ vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
     pc->valid = 0;
     return st;
   }
-  if ((st = vx__pc_current_rows(pc, pat, values, &cur)) != VX_OK) return st;
+  if ((st = vx__pc_current_rows(pc, pat)) != VX_OK) {
+    pc->valid = 0;
+    return st;
+  }
   la = vx__malloc_array(ns + 1, sizeof(int));
   lb = vx__malloc_array(ns + 1, sizeof(int));
   mark = vx__calloc(ns + 1, sizeof(int));
@@ -702,80 +699,80 @@ vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
     st = vx__pc_nomem("pattern comparison");
     goto done;
   }
-  /* captured slots whose couplings changed are captured again; for the
-   * others, entries between uncaptured slots must agree with the base */
-  for (s = 0; s < ns; s++) {
-    size_t na = vx__pc_cur_slots(&cur, s, la), nb;
-    if (!pc->captured[2 * s]) continue;
-    nb = vx__pc_mrow_slots(pc, s, lb);
-    if (na != nb || memcmp(la, lb, na * sizeof(int))) mark[s] = 1;
-  }
-  for (s = 0; s < ns; s++) {
-    size_t na, nb, x = 0, y = 0;
-    if (pc->captured[2 * s] || mark[s]) continue;
-    na = vx__pc_cur_slots(&cur, s, la);
-    nb = vx__pc_mrow_slots(pc, s, lb);
-    /* symmetric difference over columns t > s that are uncaptured */
-    while (x < na || y < nb) {
-      int a = x < na ? la[x] : INT32_MAX, b = y < nb ? lb[y] : INT32_MAX, t;
-      if (a == b) {
-        x++;
-        y++;
-        continue;
-      }
-      t = a < b ? a : b;
-      if (a < b) x++;
-      else y++;
-      if (t <= (int)s || pc->captured[2 * t] || mark[t]) continue;
-      if (npairs + 1 > cap_pairs) {
-        size_t cap = 2 * cap_pairs + 32;
-        int *q = vx__realloc_array(pairs, 2 * cap, sizeof(int));
-        if (!q) {
-          st = vx__pc_nomem("pattern comparison");
-          goto done;
+  {
+    /* captured slots whose couplings changed are captured again; for the
+     * others, entries between uncaptured slots must agree with the base */
+    for (s = 0; s < ns; s++) {
+      size_t na = vx__pc_cur_slots(&pc->cur, s, la), nb;
+      if (!pc->captured[2 * s]) continue;
+      nb = vx__pc_mrow_slots(pc, s, lb);
+      if (na != nb || memcmp(la, lb, na * sizeof(int))) mark[s] = 1;
+    }
+    for (s = 0; s < ns; s++) {
+      size_t na, nb, x = 0, y = 0;
+      if (pc->captured[2 * s] || mark[s]) continue;
+      na = vx__pc_cur_slots(&pc->cur, s, la);
+      nb = vx__pc_mrow_slots(pc, s, lb);
+      /* symmetric difference over columns t > s that are uncaptured */
+      while (x < na || y < nb) {
+        int a = x < na ? la[x] : INT32_MAX, b = y < nb ? lb[y] : INT32_MAX, t;
+        if (a == b) {
+          x++;
+          y++;
+          continue;
         }
-        pairs = q;
-        cap_pairs = cap;
+        t = a < b ? a : b;
+        if (a < b) x++;
+        else y++;
+        if (t <= (int)s || pc->captured[2 * t] || mark[t]) continue;
+        if (npairs + 1 > cap_pairs) {
+          size_t cap = 2 * cap_pairs + 32;
+          int *q = vx__realloc_array(pairs, 2 * cap, sizeof(int));
+          if (!q) {
+            st = vx__pc_nomem("pattern comparison");
+            goto done;
+          }
+          pairs = q;
+          cap_pairs = cap;
+        }
+        pairs[2 * npairs] = (int)s;
+        pairs[2 * npairs + 1] = t;
+        npairs++;
       }
-      pairs[2 * npairs] = (int)s;
-      pairs[2 * npairs + 1] = t;
-      npairs++;
     }
-  }
-  /* greedy vertex cover of the differing pairs: the touched vertices of
-   * the topology change */
-  for (;;) {
-    int best = -1, bc = 0;
-    memset(cnt, 0, (ns + 1) * sizeof(int));
-    for (i = 0; i < npairs; i++) {
-      int a = pairs[2 * i], b = pairs[2 * i + 1];
-      if (mark[a] || mark[b]) continue;
-      cnt[a]++;
-      cnt[b]++;
-    }
-    for (s = 0; s < ns; s++)
-      if (cnt[s] > bc) {
-        bc = cnt[s];
-        best = (int)s;
+    /* greedy vertex cover of the differing pairs: the touched vertices of
+     * the topology change */
+    for (;;) {
+      int bi = -1, bc = 0;
+      memset(cnt, 0, (ns + 1) * sizeof(int));
+      for (i = 0; i < npairs; i++) {
+        int a = pairs[2 * i], b = pairs[2 * i + 1];
+        if (mark[a] || mark[b]) continue;
+        cnt[a]++;
+        cnt[b]++;
       }
-    if (best < 0) break;
-    mark[best] = 1;
-  }
-  for (s = 0; s < ns; s++) {
-    if (!mark[s]) continue;
-    if (pc->r + 4 > VX_PRECOND_MAX_RANK) {
-      *rebuild = 1;
-      goto done;
+      for (s = 0; s < ns; s++)
+        if (cnt[s] > bc) {
+          bc = cnt[s];
+          bi = (int)s;
+        }
+      if (bi < 0) break;
+      mark[bi] = 1;
     }
-    if ((st = vx__pc_capture_slot(pc, cm, &cur, s, pc->tau0)) != VX_OK) goto done;
   }
-  if (pc->r > 0 && !vx__pc_lu(pc)) {
+  for (s = 0; s < ns; s++) nmark += mark[s] != 0;
+  if (pc->r + 4 * nmark > VX_PRECOND_MAX_RANK) {
+    *rebuild = 1;
+    goto done;
+  }
+  for (s = 0; s < ns; s++)
+    if (mark[s] && (st = vx__pc_capture_slot(pc, cm, values, s)) != VX_OK) goto done;
+  if (nmark > 0 && pc->r > 0 && !vx__pc_lu(pc)) {
     *rebuild = 1;
     goto done;
   }
   pc->hash = hash;
 done:
-  vx__pc_rows_free(&cur);
   vx__free(la);
   vx__free(lb);
   vx__free(pairs);

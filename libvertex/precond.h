@@ -32,6 +32,13 @@
 /* Rank of the Woodbury correction above which the caller refactors. */
 #define VX_PRECOND_MAX_RANK 96
 
+/* Index of the current Hessian's rows in slot space (precond.c). */
+typedef struct vx__pc_rows {
+  size_t *start; /* ns + 1 */
+  int *col;      /* slot dof of each entry */
+  int *k;        /* its position in the solver's value array */
+} vx__pc_rows;
+
 typedef struct vx_precond {
   int valid;             /* a positive definite base factor exists */
   cholmod_factor *L;     /* base factor (borrowed from the solver) */
@@ -55,6 +62,9 @@ typedef struct vx_precond {
   int *vslot;            /* slot of each current vertex (nv) */
   size_t nv, cap_nv;
   int *slot_v;           /* vertex in each slot, -1 dormant */
+
+  /* the current Hessian's rows (index, rebuilt per topology) */
+  vx__pc_rows cur;
 
   /* captured rows: per dof, the full row of M at its last capture */
   unsigned char *captured; /* ns */

@@ -7,6 +7,7 @@
 
 #include "energy.h"
 #include "precond.h"
+#include "local.h"
 
 struct vx_solver {
   vx_solver_options opt;
@@ -27,6 +28,8 @@ struct vx_solver {
   /* the lagged factor as a preconditioner, kept across topology changes:
    * it owns the matrix L was computed from (for checkpoints) */
   vx_precond pc;
+  /* incidence and work space of local relaxations (local.h) */
+  vx_local local;
 
   /* bonds already shorter than stop_bond_length when the relaxation
    * started (they do not stop it; nb flags, valid while short_skip_on) */
