@@ -417,11 +417,8 @@ static vx_status vx__check_q(vx_nematic q, const char *fn, const char *what)
 
 static vx_status vx__check_mode_rate(vx_box_mode mode, double v0, int allow_fixed, const char *fn)
 {
-  if (mode != VX_BOX_PURE_SHEAR && mode != VX_BOX_SIMPLE_SHEAR &&
-      !(allow_fixed && mode == VX_BOX_FIXED))
-    return vx__fail(VX_ERR_INVALID_ARG, "%s: box mode %d is not %s", fn, (int)mode,
-                    allow_fixed ? "VX_BOX_FIXED, VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR"
-                                : "VX_BOX_PURE_SHEAR or VX_BOX_SIMPLE_SHEAR");
+  vx_status st = vx__box_mode_check(mode, allow_fixed, fn, "box mode");
+  if (st != VX_OK) return st;
   if (!isfinite(v0)) return vx__fail(VX_ERR_INVALID_ARG, "%s: rate v0 = %g is not finite", fn, v0);
   if (mode == VX_BOX_FIXED && v0 != 0.0)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: rate v0 = %g with VX_BOX_FIXED (must be 0)", fn, v0);
@@ -1202,10 +1199,9 @@ vx_status vx_continuum_schedule_init(vx_continuum_schedule *schedule, vx_box_mod
 
 vx_status vx__continuum_check_schedule(const vx_continuum_schedule *s, const char *fn)
 {
+  vx_status st;
   if (!s) return vx__fail(VX_ERR_INVALID_ARG, "%s: schedule is NULL", fn);
-  if (s->mode != VX_BOX_FIXED && s->mode != VX_BOX_PURE_SHEAR && s->mode != VX_BOX_SIMPLE_SHEAR)
-    return vx__fail(VX_ERR_INVALID_ARG, "%s: schedule mode %d is not a vx_box_mode", fn,
-                    (int)s->mode);
+  if ((st = vx__box_mode_check(s->mode, 1, fn, "schedule mode")) != VX_OK) return st;
   if (s->mode == VX_BOX_FIXED && s->rate_fn)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: a rate_fn with VX_BOX_FIXED (no rate to impose)", fn);
   if (s->rate_fn) return VX_OK;

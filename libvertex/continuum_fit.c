@@ -800,9 +800,7 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
     return vx__fail(VX_ERR_INVALID_ARG,
                     "%s: data.struct_size is %zu, expected %zu: call vx_continuum_steady_data_init()",
                     fn, data->struct_size, sizeof(vx_continuum_steady_data));
-  if (data->mode != VX_BOX_PURE_SHEAR && data->mode != VX_BOX_SIMPLE_SHEAR)
-    return vx__fail(VX_ERR_INVALID_ARG, "%s: data.mode %d is not pure or simple shear", fn,
-                    (int)data->mode);
+  if ((st = vx__box_mode_check(data->mode, 0, fn, "data.mode")) != VX_OK) return st;
   if (data->count < 1 || !data->v0)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: no data points (count %zu)", fn, data->count);
   st = vx__check_array(data->v0, data->count, 0, "v0", fn);

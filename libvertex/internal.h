@@ -32,6 +32,11 @@ void vx__free(void *p);
 void *vx__malloc_array(size_t n, size_t size);
 void *vx__realloc_array(void *p, size_t n, size_t size);
 
+/* The one test of a box mode (boxmode.c): VX_ERR_INVALID_ARG with "fn: what
+ * N is not ..." unless mode is a vx_box_mode (other than VX_BOX_FIXED when
+ * allow_fixed is 0). */
+vx_status vx__box_mode_check(vx_box_mode mode, int allow_fixed, const char *fn, const char *what);
+
 /* Wall clock in seconds (monotonic). */
 double vx__now(void);
 

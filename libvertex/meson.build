@@ -1,5 +1,6 @@
 vx_sources = files(
   'error.c',
+  'boxmode.c',
   'alloc.c',
   'network.c',
   'energy.c',
@@ -10,6 +11,7 @@ vx_sources = files(
   'gslmin.c',
   'continuum.c',
   'continuum_fit.c',
+  'random.c',
   'topology.c',
   'protocol.c',
   'checkpoint.c',

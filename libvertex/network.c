@@ -15,11 +15,11 @@ void vx_mechanics_init(vx_mechanics *mech)
   if (!mech) return;
   memset(mech, 0, sizeof *mech);
   mech->struct_size = sizeof *mech;
-  /* paper Table I (dimensionless units) */
-  mech->K = 1.0;
-  mech->A0 = 1.0;
-  mech->Gamma = 0.04;
-  mech->Lambda0 = 0.12;
+  /* paper Table I (dimensionless units); no active stress by default */
+  mech->K = VX_TABLE1_K;
+  mech->A0 = VX_TABLE1_A0;
+  mech->Gamma = VX_TABLE1_GAMMA;
+  mech->Lambda0 = VX_TABLE1_LAMBDA0;
   mech->Sigma_a = 0.0;
   mech->psi = 0.0;
 }

@@ -9,8 +9,6 @@
 #include <stddef.h>
 #include <string.h>
 
-#define VX_DEFAULT_DT 0.01
-#define VX_DEFAULT_DELTA_LAMBDA 0.06
 #define VX_DEFAULT_SUBSTEP_DEPTH 6
 #define VX_DEFAULT_TOPOLOGY_ROUNDS 20
 #define VX_DEFAULT_FRICTION 1e-3
@@ -22,9 +20,9 @@ void vx_protocol_options_init(vx_protocol_options *o)
   if (!o) return;
   memset(o, 0, sizeof *o);
   o->struct_size = sizeof *o;
-  o->dt = VX_DEFAULT_DT;
-  o->tau = 1.0;
-  o->delta_lambda = VX_DEFAULT_DELTA_LAMBDA;
+  o->dt = VX_TABLE1_DT;
+  o->tau = VX_TABLE1_TAU;
+  o->delta_lambda = VX_TABLE1_DELTA_LAMBDA;
   o->lambda0 = NAN;
   o->seed = 1;
   o->topology = 1;
@@ -147,9 +145,9 @@ void vx_protocol_destroy(vx_protocol *p)
 
 vx_status vx_protocol_set_box(vx_protocol *p, vx_box_mode mode, double rate)
 {
+  vx_status st;
   if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_box: protocol is NULL");
-  if (mode != VX_BOX_FIXED && mode != VX_BOX_PURE_SHEAR && mode != VX_BOX_SIMPLE_SHEAR)
-    return vx__fail(VX_ERR_INVALID_ARG, "unknown box mode %d", (int)mode);
+  if ((st = vx__box_mode_check(mode, 1, "vx_protocol_set_box", "box mode")) != VX_OK) return st;
   if (!isfinite(rate)) return vx__fail(VX_ERR_INVALID_ARG, "shear rate %g is not finite", rate);
   if (mode != VX_BOX_FIXED && fabs(p->net->h[2]) > 0)
     return vx__fail(VX_ERR_INVALID_ARG,

@@ -10,6 +10,7 @@
  * whole pass succeeded. So a rejected operation or a failure (out of
  * memory, bad random number) never leaves a half-changed network. */
 #include "energy.h"
+#include "random.h"
 #include "topology_internal.h"
 
 #include <math.h>
@@ -20,8 +21,6 @@
 #define VX_TOPO_L_T1 0.01
 #define VX_TOPO_L_NEW 0.02
 #define VX_TOPO_A_MIN 0.02
-#define VX_TOPO_LAMBDA0 0.12       /* paper Table I */
-#define VX_TOPO_DELTA_LAMBDA 0.06  /* DeltaLambda/Lambda0 = 0.5, physics.md section 4 */
 
 /* A division's cut point stays at least this fraction of its edge's length
  * away from both ends, so the cut never makes a bond much shorter than the
@@ -47,8 +46,8 @@ void vx_topology_options_init(vx_topology_options *opts)
   opts->l_new = VX_TOPO_L_NEW;
   opts->a_min = VX_TOPO_A_MIN;
   opts->constant_cell_number = 1;
-  opts->lambda0 = VX_TOPO_LAMBDA0;
-  opts->delta_lambda = VX_TOPO_DELTA_LAMBDA;
+  opts->lambda0 = VX_TABLE1_LAMBDA0;
+  opts->delta_lambda = VX_TABLE1_DELTA_LAMBDA;
 }
 
 vx_status vx__topology_options_validate(const vx_topology_options *o)
@@ -94,38 +93,19 @@ const char *vx_event_type_name(vx_event_type type)
 /* ---------------------------------------------------------------------- */
 /* Random numbers from the caller's stream                                 */
 
-typedef struct vx__rng {
-  vx_uniform_fn f;
-  void *ctx;
-} vx__rng;
-
-static vx_status vx__uniform(const vx__rng *r, double *u)
+/* Tension of a new bond, N(lambda0, delta_lambda^2) (paper App. A), from
+ * the library's one Gaussian sampler; no random number is used when
+ * delta_lambda = 0. */
+static vx_status vx__new_tension(const vx_random *r, const vx_topology_options *o, double *t)
 {
-  double x;
-  if (!r->f)
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "topology needs random numbers (delta_lambda > 0 or a division) but the "
-                    "uniform callback is NULL");
-  x = r->f(r->ctx);
-  if (!(x >= 0 && x < 1))
-    return vx__fail(VX_ERR_INVALID_ARG, "the uniform callback returned %g, not in [0, 1)", x);
-  *u = x;
-  return VX_OK;
-}
-
-/* Tension of a new bond, N(lambda0, delta_lambda^2) (paper App. A), by the
- * Box-Muller transform; no random number is used when delta_lambda = 0. */
-static vx_status vx__new_tension(const vx__rng *r, const vx_topology_options *o, double *t)
-{
-  double u1 = 0, u2 = 0; /* set by vx__uniform; initialised for -O3's flow analysis */
+  double z = 0; /* set by vx__random_gaussian; initialised for -O3's flow analysis */
   vx_status st;
   if (o->delta_lambda == 0) {
     *t = o->lambda0;
     return VX_OK;
   }
-  if ((st = vx__uniform(r, &u1)) != VX_OK || (st = vx__uniform(r, &u2)) != VX_OK) return st;
-  /* 1 - u1 lies in (0, 1], so the logarithm is finite */
-  *t = o->lambda0 + o->delta_lambda * sqrt(-2.0 * log(1.0 - u1)) * cos(2.0 * vx__pi * u2);
+  if ((st = vx__random_gaussian(r, "the tension of a new bond", &z)) != VX_OK) return st;
+  *t = o->lambda0 + o->delta_lambda * z;
   return VX_OK;
 }
 
@@ -885,7 +865,7 @@ static vx_status vx__separating_force(const vx_network *w, int bn, double *sep)
 /* Test every split of vertex v of *work and apply the qualifying one with
  * the largest separating force. *done = 1 if a split was applied. */
 static vx_status vx__try_split(vx_network **work, int v, const vx_topology_options *o,
-                               const vx__rng *rng, double time, vx__evbuf *log,
+                               const vx_random *rng, double time, vx__evbuf *log,
                                vx_event_counts *cnt, int *done)
 {
   vx_network *w = *work, *best = NULL;
@@ -1473,7 +1453,7 @@ static vx_status vx__stage_merges(vx_network **work, const vx_topology_options *
 }
 
 static vx_status vx__stage_splits(vx_network **work, const vx_topology_options *o,
-                                  const vx__rng *rng, double time, vx__evbuf *log,
+                                  const vx_random *rng, double time, vx__evbuf *log,
                                   vx_event_counts *cnt)
 {
   size_t v = 0;
@@ -1501,7 +1481,7 @@ static vx_status vx__stage_splits(vx_network **work, const vx_topology_options *
 }
 
 static vx_status vx__stage_divisions(vx_network **work, size_t ndiv, const vx_topology_options *o,
-                                     const vx__rng *rng, double time, vx__evbuf *log,
+                                     const vx_random *rng, double time, vx__evbuf *log,
                                      vx_event_counts *cnt)
 {
   size_t i;
@@ -1511,7 +1491,8 @@ static vx_status vx__stage_divisions(vx_network **work, size_t ndiv, const vx_to
     for (attempt = 0; attempt < VX_DIVISION_ATTEMPTS && !ok; attempt++) {
       double uc = 0, ua = 0, tension = 0; /* set by the draws below */
       size_t c;
-      if ((st = vx__uniform(rng, &uc)) != VX_OK || (st = vx__uniform(rng, &ua)) != VX_OK ||
+      if ((st = vx__random_uniform(rng, "a division", &uc)) != VX_OK ||
+          (st = vx__random_uniform(rng, "a division", &ua)) != VX_OK ||
           (st = vx__new_tension(rng, o, &tension)) != VX_OK)
         return st;
       c = (size_t)(uc * (double)(*work)->nc);
@@ -1559,56 +1540,151 @@ static void vx__counts_add(vx_event_counts *to, const vx_event_counts *c)
   to->splits += c->splits;
 }
 
-vx_status vx_topology_apply(vx_network *net, const vx_topology_options *opts,
-                            vx_uniform_fn uniform, void *ctx, double time,
-                            vx_event_counts *counts, int *changed)
+vx_event_class vx_event_type_class(vx_event_type type)
+{
+  switch (type) {
+  case VX_EVENT_EXTRUSION: return VX_EVENT_CLASS_EXTRUSION;
+  case VX_EVENT_DIVISION: return VX_EVENT_CLASS_DIVISION;
+  default: return VX_EVENT_CLASS_T1;
+  }
+}
+
+/* State of one pass: the working copy, the events and counts not yet
+ * committed to the caller's network, and the class report. */
+typedef struct vx__pass {
+  vx_network *net, *work;
+  vx__evbuf log;
+  vx_event_counts cnt;
+  vx_event_counts *counts;
+  vx_topology_class_fn on_class;
+  void *ctx;
+  size_t committed; /* events this pass committed at class ends */
+} vx__pass;
+
+/* Make the working copy (once per class after a commit). */
+static vx_status vx__pass_work(vx__pass *ps)
+{
+  return ps->work ? VX_OK : vx__work_clone(ps->net, &ps->work);
+}
+
+/* Make the uncommitted events the caller's state: the network, its log and
+ * the counts. */
+static vx_status vx__pass_commit(vx__pass *ps)
+{
+  vx_status st;
+  if (ps->log.n == 0) {
+    vx_network_destroy(ps->work);
+    ps->work = NULL;
+    return VX_OK;
+  }
+  st = vx__commit(ps->net, ps->work, ps->log.ev, ps->log.n);
+  ps->work = NULL; /* consumed by vx__commit, also on failure */
+  if (st != VX_OK) return st;
+  ps->committed += ps->log.n;
+  ps->log.n = 0;
+  if (ps->counts) vx__counts_add(ps->counts, &ps->cnt);
+  memset(&ps->cnt, 0, sizeof ps->cnt);
+  return VX_OK;
+}
+
+/* End of a class: with a class callback, commit the class and report it. */
+static vx_status vx__pass_class_end(vx__pass *ps, vx_event_class cls)
+{
+  size_t n = ps->log.n;
+  vx_status st;
+  if (!ps->on_class || n == 0) return VX_OK;
+  if ((st = vx__pass_commit(ps)) != VX_OK) return st;
+  return ps->on_class(ps->ctx, ps->net, cls, ps->net->n_events - n, n);
+}
+
+/* The classes of a pass in the order the triangulation analyser books them
+ * (triangles.md section 9 step 4): extrusions, the T1 class (merges, then
+ * splits of every high-order vertex, extrusion vertices included), and the
+ * divisions that keep the cell number constant. */
+static vx_status vx__pass_run(vx__pass *ps, const vx_topology_options *o, const vx_random *rng,
+                              double time)
+{
+  size_t extruded = 0;
+  vx_status st;
+  if (o->a_min > 0) {
+    if ((st = vx__pass_work(ps)) != VX_OK ||
+        (st = vx__stage_extrusions(&ps->work, o, time, &ps->log, &ps->cnt)) != VX_OK)
+      return st;
+    extruded = ps->cnt.extrusions;
+    if ((st = vx__pass_class_end(ps, VX_EVENT_CLASS_EXTRUSION)) != VX_OK) return st;
+  }
+  if ((st = vx__pass_work(ps)) != VX_OK) return st;
+  if (o->l_t1 > 0 && (st = vx__stage_merges(&ps->work, o, time, &ps->log, &ps->cnt)) != VX_OK)
+    return st;
+  if ((st = vx__stage_splits(&ps->work, o, rng, time, &ps->log, &ps->cnt)) != VX_OK ||
+      (st = vx__pass_class_end(ps, VX_EVENT_CLASS_T1)) != VX_OK)
+    return st;
+  if (o->constant_cell_number && extruded > 0) {
+    if ((st = vx__pass_work(ps)) != VX_OK ||
+        (st = vx__stage_divisions(&ps->work, extruded, o, rng, time, &ps->log, &ps->cnt)) !=
+            VX_OK ||
+        (st = vx__pass_class_end(ps, VX_EVENT_CLASS_DIVISION)) != VX_OK)
+      return st;
+  }
+  return VX_OK;
+}
+static vx_status vx__topology_pass(vx_network *net, const vx_topology_options *opts,
+                                   const vx_random *random, double time,
+                                   vx_topology_class_fn on_class, void *ctx,
+                                   vx_event_counts *counts, int *changed, const char *fn)
 {
   vx_topology_options o;
-  vx_event_counts cnt;
-  vx__evbuf log = {0};
-  vx__rng rng;
-  vx_network *work = NULL;
+  vx__pass ps;
   vx_status st;
-  memset(&cnt, 0, sizeof cnt);
+  int have_uniform = random && random->uniform;
+  int have_normal = have_uniform || (random && random->gaussian);
   if (changed) *changed = 0;
-  if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_topology_apply: net is NULL");
+  if (!net) return vx__fail(VX_ERR_INVALID_ARG, "%s: net is NULL", fn);
   if (opts) o = *opts;
   else vx_topology_options_init(&o);
   if (opts && (st = vx__topology_options_validate(opts)) != VX_OK) return st;
   if (!isfinite(time))
-    return vx__fail(VX_ERR_INVALID_ARG, "vx_topology_apply: time %g is not finite", time);
-  if (!uniform && (o.delta_lambda > 0 || (o.constant_cell_number && o.a_min > 0)))
+    return vx__fail(VX_ERR_INVALID_ARG, "%s: time %g is not finite", fn, time);
+  if ((o.delta_lambda > 0 && !have_normal) ||
+      (o.constant_cell_number && o.a_min > 0 && !have_uniform))
     return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_topology_apply: a uniform random number callback is needed "
-                    "(delta_lambda = %g, constant_cell_number = %d, a_min = %g)",
-                    o.delta_lambda, o.constant_cell_number, o.a_min);
+                    "%s: random numbers are needed (delta_lambda = %g, constant_cell_number = "
+                    "%d, a_min = %g) but the random source has %s",
+                    fn, o.delta_lambda, o.constant_cell_number, o.a_min,
+                    have_normal ? "no uniform callback" : "no callback");
   if ((st = vx__network_check(net)) != VX_OK) return st;
-  rng.f = uniform;
-  rng.ctx = ctx;
   if (!vx__pass_needed(net, &o)) return VX_OK;
-  if ((st = vx__work_clone(net, &work)) != VX_OK) return st;
-  /* order of the pass: extrusions, T1 merges and splits, divisions
-   * (triangles.md section 9 step 4 books them in this order) */
-  if (o.a_min > 0 && (st = vx__stage_extrusions(&work, &o, time, &log, &cnt)) != VX_OK) goto fail;
-  if (o.l_t1 > 0 && (st = vx__stage_merges(&work, &o, time, &log, &cnt)) != VX_OK) goto fail;
-  if ((st = vx__stage_splits(&work, &o, &rng, time, &log, &cnt)) != VX_OK) goto fail;
-  if (o.constant_cell_number && cnt.extrusions &&
-      (st = vx__stage_divisions(&work, cnt.extrusions, &o, &rng, time, &log, &cnt)) != VX_OK)
-    goto fail;
-  if (log.n == 0) {
-    vx_network_destroy(work);
-  } else if ((st = vx__commit(net, work, log.ev, log.n)) != VX_OK) {
-    work = NULL;
-    goto fail;
-  }
-  if (changed) *changed = log.n > 0;
-  vx__free(log.ev);
-  if (counts) vx__counts_add(counts, &cnt);
-  return VX_OK;
-fail:
-  vx_network_destroy(work);
-  vx__free(log.ev);
+  memset(&ps, 0, sizeof ps);
+  ps.net = net;
+  ps.counts = counts;
+  ps.on_class = on_class;
+  ps.ctx = ctx;
+  st = vx__pass_run(&ps, &o, random, time);
+  if (st == VX_OK) st = vx__pass_commit(&ps);
+  vx_network_destroy(ps.work);
+  vx__free(ps.log.ev);
+  if (changed) *changed = ps.committed > 0;
   return st;
+}
+
+vx_status vx_topology_apply(vx_network *net, const vx_topology_options *opts,
+                            vx_uniform_fn uniform, void *ctx, double time,
+                            vx_event_counts *counts, int *changed)
+{
+  vx_random r;
+  r.uniform = uniform;
+  r.gaussian = NULL;
+  r.ctx = ctx;
+  return vx__topology_pass(net, opts, &r, time, NULL, NULL, counts, changed,
+                           "vx_topology_apply");
+}
+
+vx_status vx_topology_pass(vx_network *net, const vx_topology_options *opts,
+                           const vx_random *random, double time, vx_topology_class_fn on_class,
+                           void *ctx, vx_event_counts *counts, int *changed)
+{
+  return vx__topology_pass(net, opts, random, time, on_class, ctx, counts, changed,
+                           "vx_topology_pass");
 }
 
 /* ---------------------------------------------------------------------- */

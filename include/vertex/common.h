@@ -85,6 +85,71 @@ typedef enum vx_box_mode {
   VX_BOX_SIMPLE_SHEAR = 2 /**< Lees-Edwards skew ds/dt = 2 v0 Ly, V~xy = v0. */
 } vx_box_mode;
 
+/**
+ * @brief Name of a box mode: "fixed", "pure_shear", "simple_shear".
+ * @param[in] mode Any value.
+ * @return A static string; NULL for a value that is not a ::vx_box_mode
+ *         (the one test of "is this a box mode" that the library uses).
+ * @since 0.3
+ */
+VX_API const char *vx_box_mode_name(vx_box_mode mode);
+
+/**
+ * @name Paper Table I (dimensionless units: K = A0 = tau_Lambda = 1)
+ * The defaults of vx_mechanics_init(), vx_protocol_options_init() and
+ * vx_topology_options_init() are these values; programs that need "the
+ * paper's value" should use them instead of repeating the literals.
+ * @since 0.3
+ * @{
+ */
+#define VX_TABLE1_K 1.0             /**< Area stiffness K. */
+#define VX_TABLE1_A0 1.0            /**< Preferred area A0. */
+#define VX_TABLE1_GAMMA 0.04        /**< Perimeter stiffness Gamma [K A0]. */
+#define VX_TABLE1_LAMBDA0 0.12      /**< Mean line tension Lambda0 [K A0^{3/2}]. */
+#define VX_TABLE1_DELTA_LAMBDA 0.06 /**< Tension noise DeltaLambda [K A0^{3/2}] (= 0.5 Lambda0). */
+#define VX_TABLE1_SIGMA_A 0.04      /**< Active stress Sigma_a [K A0] of the scenes that have one (the vx_mechanics default is 0). */
+#define VX_TABLE1_DT 0.01           /**< Time step dt [tau_Lambda]. */
+#define VX_TABLE1_TAU 1.0           /**< Tension correlation time tau_Lambda. */
+/** @} */
+
+/**
+ * @brief A caller-supplied uniform random number generator.
+ * @param ctx The caller's context pointer, passed through unchanged.
+ * @return A number in [0, 1). Any other value (NaN, < 0, >= 1) makes the
+ *         calling function fail with ::VX_ERR_INVALID_ARG.
+ * @since 0.1 (in vertex/topology.h until 0.2)
+ */
+typedef double (*vx_uniform_fn)(void *ctx);
+
+/**
+ * @brief A caller-supplied standard normal generator.
+ * @param ctx The caller's context pointer, passed through unchanged.
+ * @return A deviate of N(0, 1). A non-finite value makes the calling
+ *         function fail with ::VX_ERR_INVALID_ARG.
+ * @since 0.3
+ */
+typedef double (*vx_gaussian_fn)(void *ctx);
+
+/**
+ * @brief A caller's random source: uniform and normal deviates from one
+ *        stream (a value type: its layout is fixed).
+ *
+ * The library has no generator of its own outside a protocol; functions
+ * that need randomness (vx_topology_pass(), vx_network_ou_step()) take
+ * one of these. When @c gaussian is NULL the library makes normal deviates
+ * from @c uniform with its one Gaussian sampler, the ziggurat method of
+ * GSL (gsl_ran_gaussian_ziggurat()) with @c uniform as its generator of
+ * 32-bit words (floor(u 2^32)) and of uniforms: a protocol's stream of
+ * normals is that sampler on its mt19937, so a vx_random over the same
+ * mt19937 uniforms reproduces it bitwise.
+ * @since 0.3
+ */
+typedef struct vx_random {
+  vx_uniform_fn uniform;   /**< U[0, 1); may be NULL only where no random number is needed. */
+  vx_gaussian_fn gaussian; /**< N(0, 1), or NULL: the library's sampler driven by @c uniform. */
+  void *ctx;               /**< Passed to both. */
+} vx_random;
+
 #ifdef __cplusplus
 }
 #endif

@@ -40,9 +40,10 @@
  *
  * Randomness: the library has no random number generator of its own. The
  * caller passes a ::vx_uniform_fn returning U[0, 1) (for instance a wrapper
- * around its gsl_rng); normal deviates are made from it by the Box-Muller
- * transform, two uniforms per normal. The same stream gives bitwise the
- * same result.
+ * around its gsl_rng) or a ::vx_random (uniform and normal deviates);
+ * normal deviates missing from it are made from the uniforms by the
+ * library's one Gaussian sampler (GSL's ziggurat; before 0.3 the
+ * Box-Muller transform). The same stream gives bitwise the same result.
  *
  * Ids: cell ids (vx_network_cell_id()) and vertex ids
  * (vx_network_vertex_id()) are never reused. A cell keeps its id until it
@@ -64,15 +65,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/**
- * @brief A caller-supplied uniform random number generator.
- * @param ctx The caller's context pointer, passed through unchanged.
- * @return A number in [0, 1). Any other value (NaN, < 0, >= 1) makes the
- *         calling function fail with ::VX_ERR_INVALID_ARG.
- * @since 0.1
- */
-typedef double (*vx_uniform_fn)(void *ctx);
 
 /**
  * @brief Parameters of the topology rules; fill with
@@ -211,6 +203,11 @@ typedef struct vx_event_counts {
  *
  * @param[in,out] net     Network; must pass vx_network_check().
  * @param[in]     opts    Rules; NULL means vx_topology_options_init().
+ * The normal deviates of the new-bond tensions are made from @p uniform
+ * by the library's Gaussian sampler (::vx_random with a NULL gaussian);
+ * vx_topology_pass() takes a full random source and reports the classes
+ * of the pass one by one.
+ *
  * @param[in]     uniform Random numbers; may be NULL only if delta_lambda
  *                        is 0 and no division can be needed
  *                        (constant_cell_number = 0 or a_min = 0).
@@ -231,6 +228,93 @@ typedef struct vx_event_counts {
 VX_API vx_status vx_topology_apply(vx_network *net, const vx_topology_options *opts,
                                    vx_uniform_fn uniform, void *ctx, double time,
                                    vx_event_counts *counts, int *changed);
+
+/**
+ * @brief The class of a topology event: how the shear decomposition of
+ *        the triangulation analyser books it (docs/triangles.md).
+ * @since 0.3
+ */
+typedef enum vx_event_class {
+  VX_EVENT_CLASS_EXTRUSION = 0, /**< ::VX_EVENT_EXTRUSION. */
+  VX_EVENT_CLASS_T1 = 1,        /**< ::VX_EVENT_MERGE, ::VX_EVENT_T1, ::VX_EVENT_T1_REVERTED and ::VX_EVENT_SPLIT (also the split of an extrusion's vertex). */
+  VX_EVENT_CLASS_DIVISION = 2   /**< ::VX_EVENT_DIVISION. */
+} vx_event_class;
+
+/**
+ * @brief The class of an event type (every type has exactly one).
+ * @param[in] type Any value; values that are not a ::vx_event_type give
+ *                 ::VX_EVENT_CLASS_T1.
+ * @since 0.3
+ */
+VX_API vx_event_class vx_event_type_class(vx_event_type type);
+
+/**
+ * @brief Report of one class of a vx_topology_pass(): called after the
+ *        class changed the network, with the network in the state after
+ *        the class.
+ * @param ctx   The caller's context, passed through unchanged.
+ * @param net   The network after the class (borrowed; do not modify it).
+ * @param cls   The class: ::VX_EVENT_CLASS_EXTRUSION, then
+ *              ::VX_EVENT_CLASS_T1, then ::VX_EVENT_CLASS_DIVISION, each at
+ *              most once per pass and only if it made an event.
+ * @param first Index in the network's event log of the class's first event.
+ * @param count Number of events of the class (>= 1): log entries
+ *              @p first .. @p first + @p count - 1, the last ones of the log.
+ * @return VX_OK to go on; any other status stops the pass, which returns it.
+ * @since 0.3
+ */
+typedef vx_status (*vx_topology_class_fn)(void *ctx, const vx_network *net, vx_event_class cls,
+                                          size_t first, size_t count);
+
+/**
+ * @brief One pass of topology changes (as vx_topology_apply()) with a
+ *        full random source and, optionally, a report after each class.
+ *
+ * The pass is the one of vx_topology_apply(), in the same order:
+ * extrusions (::VX_EVENT_CLASS_EXTRUSION); merges, then splits of every
+ * vertex of degree >= 4 (::VX_EVENT_CLASS_T1); with constant_cell_number,
+ * one division per extrusion of this pass (::VX_EVENT_CLASS_DIVISION).
+ * This is the only place of the library where T1s, extrusions and
+ * divisions are made (the protocol calls it).
+ *
+ * Random numbers, in this order: per division attempt two uniforms (cell,
+ * angle) and, when delta_lambda > 0, one normal deviate for the new bond's
+ * tension lambda0 + delta_lambda z; per tested high-order vertex one normal
+ * deviate (when delta_lambda > 0). Normal deviates come from
+ * @p random->gaussian, or from the library's sampler driven by
+ * @p random->uniform (::vx_random).
+ *
+ * Without @p on_class the pass is atomic: it succeeds or leaves the network
+ * (and @p counts) exactly as it was. With @p on_class, each class that made
+ * an event is committed to the network (state, log, @p counts) and then
+ * reported; a failure, or an error returned by @p on_class, stops the pass
+ * with the classes reported so far applied and nothing of the failing
+ * class.
+ *
+ * @param[in,out] net      Network; must pass vx_network_check().
+ * @param[in]     opts     Rules; NULL means vx_topology_options_init().
+ * @param[in]     random   Random source (borrowed); may be NULL only if no
+ *                         random number is needed (delta_lambda = 0 and no
+ *                         division possible); @c uniform is needed for
+ *                         divisions (constant_cell_number = 1, a_min > 0).
+ * @param[in]     time     Time stamp of the events [tau_Lambda].
+ * @param[in]     on_class Class report, or NULL.
+ * @param[in]     ctx      Passed to @p on_class.
+ * @param[in,out] counts   The committed events are added to it (may be NULL).
+ * @param[out]    changed  1 if the pass committed an event, else 0 (may be
+ *                         NULL).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p net, bad options, a needed
+ *         callback missing, a uniform outside [0, 1) or a non-finite normal
+ *         from the callbacks, non-finite @p time); VX_ERR_TOPOLOGY (@p net
+ *         fails vx_network_check(), or no cell can be divided);
+ *         VX_ERR_NUMERIC (non-finite state); VX_ERR_NOMEM; the status
+ *         returned by @p on_class.
+ * @since 0.3
+ */
+VX_API vx_status vx_topology_pass(vx_network *net, const vx_topology_options *opts,
+                                  const vx_random *random, double time,
+                                  vx_topology_class_fn on_class, void *ctx,
+                                  vx_event_counts *counts, int *changed);
 
 /**
  * @brief Forced T1 of bond @p bond (for scripted scenes such as paper
