@@ -11,8 +11,10 @@
 
 #define VX_CHECKPOINT_MAGIC "libvertex-checkpoint"
 /* format 2 adds the "dynamics" line; format 1 files (without it) load with
- * the quasistatic defaults */
-#define VX_CHECKPOINT_FORMAT 2
+ * the quasistatic defaults. Format 3 adds the solver's stop_bond_length
+ * (formats 1-2 load with 0: the protocol's default, l_t1) and stores
+ * delta_lambda once (the "noise" line keeps the resolved lambda0 only). */
+#define VX_CHECKPOINT_FORMAT 3
 #define VX_RNG_NAME "mt19937"
 
 static void vx__topology_options_print(FILE *f, const vx_topology_options *t)
@@ -41,8 +43,7 @@ static vx_status vx__topology_options_parse(vx_reader *r, vx_topology_options *t
 static int vx__finite_state(const vx_protocol *p)
 {
   return isfinite(p->time) && isfinite(p->rate) && isfinite(p->rho) && isfinite(p->gamma) &&
-         isfinite(p->lx0) && isfinite(p->ly0) && isfinite(p->lambda0) &&
-         isfinite(p->delta_lambda);
+         isfinite(p->lx0) && isfinite(p->ly0) && isfinite(p->lambda0);
 }
 
 static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
@@ -57,14 +58,15 @@ static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
   fprintf(f, "time %a %a %ld\n", p->time, p->t_origin, p->step);
   fprintf(f, "boxmode %d %a %a %a %a %a\n", (int)p->mode, p->rate, p->lx0, p->ly0, p->rho,
           p->gamma);
-  fprintf(f, "noise %a %a\n", p->lambda0, p->delta_lambda);
+  fprintf(f, "noise %a\n", p->lambda0);
   fprintf(f, "options %a %a %a %a %lu %d %d %d %d\n", o->dt, o->tau, o->delta_lambda,
           o->lambda0, o->seed, o->topology, o->record_interval, o->max_substep_depth,
           o->max_topology_rounds);
   vx__topology_options_print(f, &o->topo);
-  fprintf(f, "solver %d %a %d %d %d %d %a %a %d %d\n", (int)so->method, so->force_tolerance,
+  fprintf(f, "solver %d %a %d %d %d %d %a %a %d %d %a\n", (int)so->method, so->force_tolerance,
           so->max_iterations, (int)so->ordering, so->reuse_ordering, so->saddle_check,
-          so->fire_dt, so->fire_dt_max, so->lagged_factor, so->max_pcg_iterations);
+          so->fire_dt, so->fire_dt_max, so->lagged_factor, so->max_pcg_iterations,
+          so->stop_bond_length);
   fprintf(f, "dynamics %d %a %a\n", (int)o->dynamics, o->friction, o->integrator_dt);
   fprintf(f, "counts %zu %zu %zu %zu %zu %zu\n", p->counts.t1, p->counts.t1_reverted,
           p->counts.extrusions, p->counts.divisions, p->counts.merges, p->counts.splits);
@@ -131,7 +133,7 @@ static int vx__hexval(char c)
 static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
                                       vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
                                       double **fvals, size_t *fn, double *ftau, long **merges,
-                                      size_t *nm)
+                                      size_t *nm, double *noise_dl)
 {
   vx_status st;
   long mode, seed;
@@ -146,17 +148,19 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
       (st = vx__read_long(r, "step", 0, LONG_MAX, &p->step)) != VX_OK)
     return st;
   if ((st = vx__read_keyword(r, "boxmode")) != VX_OK ||
-      (st = vx__read_long(r, "box mode", 0, 2, &mode)) != VX_OK ||
+      (st = vx__read_long(r, "box mode", 0, INT_MAX, &mode)) != VX_OK ||
       (st = vx__read_double(r, "rate", &p->rate)) != VX_OK ||
       (st = vx__read_double(r, "Lx0", &p->lx0)) != VX_OK ||
       (st = vx__read_double(r, "Ly0", &p->ly0)) != VX_OK ||
       (st = vx__read_double(r, "rho", &p->rho)) != VX_OK ||
       (st = vx__read_double(r, "gamma", &p->gamma)) != VX_OK)
     return st;
+  if (!vx_box_mode_name((vx_box_mode)mode))
+    return vx__fail(VX_ERR_FORMAT, "line %ld: box mode %ld is not a vx_box_mode", r->line, mode);
   p->mode = (vx_box_mode)mode;
   if ((st = vx__read_keyword(r, "noise")) != VX_OK ||
       (st = vx__read_double(r, "lambda0", &p->lambda0)) != VX_OK ||
-      (st = vx__read_double(r, "delta_lambda", &p->delta_lambda)) != VX_OK)
+      (version < 3 && (st = vx__read_double(r, "delta_lambda", noise_dl)) != VX_OK))
     return st;
   if ((st = vx__read_keyword(r, "options")) != VX_OK ||
       (st = vx__read_double(r, "dt", &o->dt)) != VX_OK ||
@@ -171,6 +175,12 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
           VX_OK)
     return st;
   o->seed = (unsigned long)seed;
+  /* before format 3 delta_lambda was stored twice; the library kept the
+   * copies equal, so a difference is a damaged file */
+  if (version < 3 && !(*noise_dl == o->delta_lambda))
+    return vx__fail(VX_ERR_FORMAT, "line %ld: delta_lambda %g of the \"noise\" line differs from "
+                                   "the options' %g",
+                    r->line, *noise_dl, o->delta_lambda);
   if ((st = vx__topology_options_parse(r, &o->topo)) != VX_OK) return st;
   if ((st = vx__read_keyword(r, "solver")) != VX_OK ||
       (st = vx__read_int(r, "solver method", 0, 4, &method)) != VX_OK ||
@@ -183,6 +193,9 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
       (st = vx__read_double(r, "fire dt max", &so->fire_dt_max)) != VX_OK ||
       (st = vx__read_int(r, "lagged factor", 0, 1, &so->lagged_factor)) != VX_OK ||
       (st = vx__read_int(r, "max pcg iterations", 0, INT_MAX, &so->max_pcg_iterations)) != VX_OK)
+    return st;
+  if (version >= 3 &&
+      (st = vx__read_double(r, "stop bond length", &so->stop_bond_length)) != VX_OK)
     return st;
   so->method = (vx_method)method;
   so->ordering = (vx_ordering)ordering;
@@ -249,7 +262,7 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   char *data = NULL;
   size_t size, rng_n = 0, fn = 0;
   unsigned char *rng_state = NULL;
-  double *fvals = NULL, ftau = 0;
+  double *fvals = NULL, ftau = 0, noise_dl = 0;
   long *merges = NULL;
   size_t nm = 0;
   vx_reader r;
@@ -276,7 +289,7 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
     goto done;
   }
   if ((st = vx__checkpoint_parse(&r, ver, &tmp, &o, &rng_state, &rng_n, &fvals, &fn, &ftau, &merges,
-                                  &nm)) != VX_OK)
+                                  &nm, &noise_dl)) != VX_OK)
     goto done;
   if ((st = vx__network_parse(&r, &net)) != VX_OK) goto done;
   if ((st = vx__protocol_validate(&o)) != VX_OK) {
@@ -310,7 +323,6 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   p->rho = tmp.rho;
   p->gamma = tmp.gamma;
   p->lambda0 = tmp.lambda0;
-  p->delta_lambda = tmp.delta_lambda;
   p->counts = tmp.counts;
   *out = p;
   *netp = net;

@@ -4,7 +4,7 @@
 #include "protocol_internal.h"
 #include "overdamped.h"
 
-#include <gsl/gsl_randist.h>
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -36,8 +36,39 @@ void vx_protocol_options_init(vx_protocol_options *o)
   o->integrator_dt = 0;
 }
 
+/* The checks shared by the options and the setters of values that may
+ * change during a run. */
+static vx_status vx__check_delta_lambda(double dl)
+{
+  if (!(dl >= 0) || !isfinite(dl))
+    return vx__fail(VX_ERR_INVALID_ARG, "protocol delta_lambda = %g must be finite and >= 0", dl);
+  return VX_OK;
+}
+
+static vx_status vx__check_dynamics(vx_dynamics d)
+{
+  if (d != VX_DYNAMICS_QUASISTATIC && d != VX_DYNAMICS_OVERDAMPED)
+    return vx__fail(VX_ERR_INVALID_ARG, "unknown dynamics %d", (int)d);
+  return VX_OK;
+}
+
+static vx_status vx__check_friction(double xi)
+{
+  if (!(xi > 0) || !isfinite(xi))
+    return vx__fail(VX_ERR_INVALID_ARG, "friction = %g must be finite and > 0", xi);
+  return VX_OK;
+}
+
+static vx_status vx__check_integrator_dt(double h)
+{
+  if (!(h >= 0) || !isfinite(h))
+    return vx__fail(VX_ERR_INVALID_ARG, "integrator_dt = %g must be finite and >= 0", h);
+  return VX_OK;
+}
+
 vx_status vx__protocol_validate(const vx_protocol_options *o)
 {
+  vx_status st;
   if (o->struct_size < sizeof(vx_protocol_options))
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_options.struct_size is %zu, expected %zu: call "
@@ -47,9 +78,6 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
     return vx__fail(VX_ERR_INVALID_ARG, "protocol dt = %g must be finite and > 0", o->dt);
   if (!(o->tau > 0) || !isfinite(o->tau))
     return vx__fail(VX_ERR_INVALID_ARG, "protocol tau = %g must be finite and > 0", o->tau);
-  if (!(o->delta_lambda >= 0) || !isfinite(o->delta_lambda))
-    return vx__fail(VX_ERR_INVALID_ARG, "protocol delta_lambda = %g must be finite and >= 0",
-                    o->delta_lambda);
   if (isinf(o->lambda0))
     return vx__fail(VX_ERR_INVALID_ARG, "protocol lambda0 must be finite (or NaN for default)");
   if (o->record_interval < 1)
@@ -60,13 +88,11 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
   if (o->max_topology_rounds < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "max_topology_rounds = %d must be >= 1",
                     o->max_topology_rounds);
-  if (o->dynamics != VX_DYNAMICS_QUASISTATIC && o->dynamics != VX_DYNAMICS_OVERDAMPED)
-    return vx__fail(VX_ERR_INVALID_ARG, "unknown dynamics %d", (int)o->dynamics);
-  if (!(o->friction > 0) || !isfinite(o->friction))
-    return vx__fail(VX_ERR_INVALID_ARG, "friction = %g must be finite and > 0", o->friction);
-  if (!(o->integrator_dt >= 0) || !isfinite(o->integrator_dt))
-    return vx__fail(VX_ERR_INVALID_ARG, "integrator_dt = %g must be finite and >= 0",
-                    o->integrator_dt);
+  if ((st = vx__check_dynamics(o->dynamics)) != VX_OK ||
+      (st = vx__check_friction(o->friction)) != VX_OK ||
+      (st = vx__check_integrator_dt(o->integrator_dt)) != VX_OK ||
+      (st = vx__check_delta_lambda(o->delta_lambda)) != VX_OK)
+    return st;
   return vx__topology_options_validate(&o->topo);
 }
 
@@ -80,7 +106,6 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   p->opt = *o;
   p->net = net;
   p->lambda0 = isnan(o->lambda0) ? net->mech.Lambda0 : o->lambda0;
-  p->delta_lambda = o->delta_lambda;
   p->mode = VX_BOX_FIXED;
   p->lx0 = net->h[0];
   p->ly0 = net->h[3];
@@ -90,6 +115,7 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
     return vx__fail(VX_ERR_NOMEM, "out of memory allocating the random number generator");
   }
   gsl_rng_set(p->rng, o->seed);
+  p->random = vx__random_of_gsl(p->rng);
   {
     /* a bond collapsing below the T1 threshold stops the relaxation: the
      * topology step merges it (paper App. A) */
@@ -140,6 +166,7 @@ void vx_protocol_destroy(vx_protocol *p)
   vx_solver_destroy(p->solver);
   vx_network_destroy(p->snapshot);
   vx__free(p->lam_saved);
+  vx__free(p->obs);
   vx__free(p);
 }
 
@@ -169,35 +196,123 @@ vx_status vx_protocol_set_schedule(vx_protocol *p, vx_schedule_fn fn, void *ctx)
 
 vx_status vx_protocol_set_delta_lambda(vx_protocol *p, double dl)
 {
+  vx_status st;
   if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_delta_lambda: protocol is NULL");
-  if (!(dl >= 0) || !isfinite(dl))
-    return vx__fail(VX_ERR_INVALID_ARG, "delta_lambda = %g must be finite and >= 0", dl);
-  p->delta_lambda = dl;
+  if ((st = vx__check_delta_lambda(dl)) != VX_OK) return st;
   p->opt.delta_lambda = dl;
+  return VX_OK;
+}
+
+vx_status vx_protocol_set_dynamics(vx_protocol *p, vx_dynamics dynamics)
+{
+  vx_status st;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_dynamics: protocol is NULL");
+  if ((st = vx__check_dynamics(dynamics)) != VX_OK) return st;
+  p->opt.dynamics = dynamics;
+  return VX_OK;
+}
+
+vx_status vx_protocol_set_friction(vx_protocol *p, double friction)
+{
+  vx_status st;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_friction: protocol is NULL");
+  if ((st = vx__check_friction(friction)) != VX_OK) return st;
+  p->opt.friction = friction;
+  return VX_OK;
+}
+
+vx_status vx_protocol_set_integrator_dt(vx_protocol *p, double integrator_dt)
+{
+  vx_status st;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_integrator_dt: protocol is NULL");
+  if ((st = vx__check_integrator_dt(integrator_dt)) != VX_OK) return st;
+  p->opt.integrator_dt = integrator_dt;
+  return VX_OK;
+}
+
+vx_status vx_protocol_set_tolerance(vx_protocol *p, double force_tolerance)
+{
+  vx_status st;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_tolerance: protocol is NULL");
+  if ((st = vx_solver_set_tolerance(p->solver, force_tolerance)) != VX_OK) return st;
+  p->opt.solver.force_tolerance = force_tolerance;
+  return VX_OK;
+}
+
+vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opts)
+{
+  const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
+  size_t n;
+  if (!p || !opts) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_get_options: NULL argument");
+  n = opts->struct_size;
+  if (n != size_0_1 && n < sizeof *opts)
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "vx_protocol_get_options: opts.struct_size is %zu, expected %zu: call "
+                    "vx_protocol_options_init() first",
+                    n, sizeof *opts);
+  /* only the layout the caller was compiled with (docs/api-stability.md) */
+  memcpy((char *)opts + sizeof n, (const char *)&p->opt + sizeof n,
+         (n == size_0_1 ? n : sizeof *opts) - sizeof n);
   return VX_OK;
 }
 
 vx_status vx_protocol_set_observer(vx_protocol *p, vx_observer_fn fn, void *ctx)
 {
   if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_observer: protocol is NULL");
-  p->hooks[0].fn = fn;
-  p->hooks[0].ctx = ctx;
-  if (p->nhooks < 1) p->nhooks = 1;
+  p->user.fn = fn;
+  p->user.ctx = ctx;
   p->started = 0;
   return VX_OK;
 }
 
-vx_status vx__protocol_add_hook(vx_protocol *p, vx_observer_fn fn, void *ctx)
+vx_status vx_protocol_add_observer(vx_protocol *p, vx_observer_fn fn, void *ctx, int *id)
 {
-  if (p->nhooks < 1) p->nhooks = 1; /* slot 0 is the user observer */
-  if (p->nhooks >= VX_MAX_HOOKS)
-    return vx__fail(VX_ERR_INVALID_ARG, "at most %d observers can be attached",
-                    VX_MAX_HOOKS - 1);
-  p->hooks[p->nhooks].fn = fn;
-  p->hooks[p->nhooks].ctx = ctx;
-  p->nhooks++;
+  size_t i;
+  if (id) *id = 0;
+  if (!p || !fn)
+    return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_add_observer: %s is NULL",
+                    p ? "the observer" : "protocol");
+  if (p->notifying)
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "vx_protocol_add_observer: called from inside an observer");
+  for (i = 0; i < p->nobs; i++)
+    if (p->obs[i].fn == fn && p->obs[i].ctx == ctx)
+      return vx__fail(VX_ERR_INVALID_ARG,
+                      "vx_protocol_add_observer: this observer (function and context) is "
+                      "already added, with id %d",
+                      p->obs[i].id);
+  if (p->next_obs_id == INT_MAX)
+    return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_add_observer: observer ids exhausted");
+  if (p->nobs == p->cap_obs) {
+    size_t cap = p->cap_obs ? 2 * p->cap_obs : 4;
+    vx_hook *q = vx__realloc_array(p->obs, cap, sizeof *q);
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory adding observer %zu", p->nobs + 1);
+    p->obs = q;
+    p->cap_obs = cap;
+  }
+  p->obs[p->nobs].fn = fn;
+  p->obs[p->nobs].ctx = ctx;
+  p->obs[p->nobs].id = ++p->next_obs_id;
+  if (id) *id = p->obs[p->nobs].id;
+  p->nobs++;
   p->started = 0;
   return VX_OK;
+}
+
+vx_status vx_protocol_remove_observer(vx_protocol *p, int id)
+{
+  size_t i;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_remove_observer: protocol is NULL");
+  if (p->notifying)
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "vx_protocol_remove_observer: called from inside an observer");
+  for (i = 0; i < p->nobs; i++)
+    if (p->obs[i].id == id) {
+      memmove(&p->obs[i], &p->obs[i + 1], (p->nobs - i - 1) * sizeof *p->obs);
+      p->nobs--;
+      return VX_OK;
+    }
+  return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_remove_observer: no observer with id %d", id);
 }
 
 double vx_protocol_time(const vx_protocol *p) { return p ? p->time : NAN; }
@@ -256,37 +371,63 @@ vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)
 static vx_status vx__notify(vx_protocol *p, vx_phase phase)
 {
   vx_observables o;
-  int i, any = 0;
-  double t0 = vx__now();
+  size_t i;
+  double t0;
   vx_status st = VX_OK;
-  for (i = 0; i < p->nhooks; i++)
-    if (p->hooks[i].fn) any = 1;
-  if (!any) return VX_OK;
+  if (!p->user.fn && p->nobs == 0) return VX_OK;
+  t0 = vx__now();
   vx__fill_obs(p, &o);
-  for (i = 0; i < p->nhooks && st == VX_OK; i++)
-    if (p->hooks[i].fn) st = p->hooks[i].fn(p->hooks[i].ctx, p->net, phase, &o);
+  p->notifying = 1;
+  if (p->user.fn) st = p->user.fn(p->user.ctx, p->net, phase, &o);
+  for (i = 0; i < p->nobs && st == VX_OK; i++) st = p->obs[i].fn(p->obs[i].ctx, p->net, phase, &o);
+  p->notifying = 0;
   p->t_observers += vx__now() - t0;
   return st;
 }
 
-/* paper Eq. 2: exact Ornstein-Uhlenbeck step of every bond tension,
+/* paper Eq. 2: exact Ornstein-Uhlenbeck step of every bond tension, in
+ * bond index order,
  * Lambda <- Lambda0 + (Lambda - Lambda0) e^{-dt/tau}
- *           + DeltaLambda sqrt(1 - e^{-2 dt/tau}) xi   (physics.md 5.1) */
-static void vx__ou_step(vx_protocol *p, double dt)
+ *           + DeltaLambda sqrt(1 - e^{-2 dt/tau}) xi   (physics.md 5.1).
+ * A bad normal from a caller's source stops it half-way (the callers
+ * restore the tensions). */
+static vx_status vx__ou_apply(vx_network *net, double lambda0, double dl, double dt, double tau,
+                              const vx_random *noise)
 {
-  double a = exp(-dt / p->opt.tau), b = p->delta_lambda * sqrt(1.0 - a * a);
+  double a = exp(-dt / tau), b = dl * sqrt(1.0 - a * a);
   size_t i;
-  vx_network *net = p->net;
-  if (b == 0 && a == 1) return;
+  vx_status st;
+  if (b == 0 && a == 1) return VX_OK;
   for (i = 0; i < net->nb; i++) {
-    double xi = b > 0 ? gsl_ran_gaussian_ziggurat(p->rng, 1.0) : 0.0;
-    net->tension[i] = p->lambda0 + (net->tension[i] - p->lambda0) * a + b * xi;
+    double xi = 0.0;
+    if (b > 0 && (st = vx__random_gaussian(noise, "the OU step of the tensions", &xi)) != VX_OK)
+      return st;
+    net->tension[i] = lambda0 + (net->tension[i] - lambda0) * a + b * xi;
   }
+  return VX_OK;
 }
 
-
-/* Uniform [0, 1) from the protocol's generator, for the topology module. */
-static double vx__uniform(void *ctx) { return gsl_rng_uniform((gsl_rng *)ctx); }
+vx_status vx_network_ou_step(vx_network *net, double lambda0, double delta_lambda, double dt,
+                             double tau, const vx_random *noise)
+{
+  double *saved;
+  vx_status st;
+  if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_ou_step: net is NULL");
+  if (!isfinite(lambda0) || !(delta_lambda >= 0) || !isfinite(delta_lambda) || !(dt >= 0) ||
+      !isfinite(dt) || !(tau > 0) || !isfinite(tau))
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "vx_network_ou_step: lambda0 = %g must be finite, delta_lambda = %g and dt "
+                    "= %g finite and >= 0, tau = %g finite and > 0",
+                    lambda0, delta_lambda, dt, tau);
+  if (net->nb == 0) return VX_OK;
+  saved = vx__malloc_array(net->nb, sizeof *saved);
+  if (!saved) return vx__fail(VX_ERR_NOMEM, "out of memory saving %zu tensions", net->nb);
+  memcpy(saved, net->tension, net->nb * sizeof *saved);
+  st = vx__ou_apply(net, lambda0, delta_lambda, dt, tau, noise);
+  if (st != VX_OK) memcpy(net->tension, saved, net->nb * sizeof *saved);
+  vx__free(saved);
+  return st;
+}
 
 /* Lees-Edwards remap (physics.md 5.2): when s > Lx/2, s -> s - Lx and every
  * image shift (k1, k2) -> (k1 + k2, k2); the geometry is unchanged. */
@@ -332,88 +473,48 @@ static vx_status vx__relax(vx_protocol *p)
   return st;
 }
 
-/* One round of topology changes at fixed positions, in the order the
- * triangulation analyser needs (triangles.md 6.4, 9): extrusions (E), then
- * T1 merges and splits (T), then the divisions that keep the cell number
- * constant (C, paper App. A), each class followed by its own
- * VX_PHASE_TOPOLOGY notification. */
-static vx_status vx__topology_round(vx_protocol *p, double time, int *changed)
+/* The topology module reports each class of its pass (extrusions, T1
+ * class, divisions; triangles.md 6.4, 9) with the network in the state
+ * after it: one VX_PHASE_TOPOLOGY per class. */
+static vx_status vx__on_class(void *ctx, const vx_network *net, vx_event_class cls, size_t first,
+                              size_t count)
+{
+  vx_protocol *p = ctx;
+  vx_status st;
+  (void)net;
+  (void)cls;
+  (void)first;
+  (void)count;
+  p->t_topology += vx__now() - p->topology_clock;
+  st = vx__notify(p, VX_PHASE_TOPOLOGY);
+  p->topology_clock = vx__now();
+  return st;
+}
+
+/* One round of topology changes at fixed positions and the current time:
+ * one pass of the topology module with the protocol's noise source. New
+ * bonds get the tension law of the OU process, N(lambda0, delta_lambda^2)
+ * of the protocol (paper App. A), whatever opt.topo says about it. */
+static vx_status vx__topology_round(vx_protocol *p, int *changed)
 {
   vx_topology_options o = p->opt.topo;
   vx_status st;
-  size_t k, extruded = 0, cell;
-  int ch;
-  double t0 = vx__now();
-  *changed = 0;
-  /* the tension of new bonds follows the protocol's noise */
   o.lambda0 = p->lambda0;
-  o.delta_lambda = p->delta_lambda;
-  if (o.a_min > 0) {
-    int any = 0;
-    for (cell = 0; cell < p->net->nc && !any; cell++)
-      if (vx_network_cell_area(p->net, cell) < o.a_min) any = 1;
-    if (any) {
-      vx_topology_options e = o;
-      e.l_t1 = 0;
-      e.constant_cell_number = 0;
-      extruded = p->counts.extrusions;
-      st = vx_topology_apply(p->net, &e, vx__uniform, p->rng, time, &p->counts, &ch);
-      if (st != VX_OK) goto out;
-      extruded = p->counts.extrusions - extruded;
-      if (ch) {
-        *changed = 1;
-        p->t_topology += vx__now() - t0;
-        if ((st = vx__notify(p, VX_PHASE_TOPOLOGY)) != VX_OK) return st;
-        t0 = vx__now();
-      }
-    }
-  }
-  {
-    vx_topology_options t = o;
-    t.a_min = 0;
-    st = vx_topology_apply(p->net, &t, vx__uniform, p->rng, time, &p->counts, &ch);
-    if (st != VX_OK) goto out;
-    if (ch) {
-      *changed = 1;
-      p->t_topology += vx__now() - t0;
-      if ((st = vx__notify(p, VX_PHASE_TOPOLOGY)) != VX_OK) return st;
-      t0 = vx__now();
-    }
-  }
-  if (o.constant_cell_number && extruded > 0) {
-    /* one uniformly chosen cell divides per extrusion, along a new bond
-     * through its centroid at an angle uniform in [0, pi) (paper App. A);
-     * a cell that cannot be cut at that angle is redrawn */
-    for (k = 0; k < extruded; k++) {
-      int tries;
-      for (tries = 0; tries < 100; tries++) {
-        size_t c0 = (size_t)(gsl_rng_uniform(p->rng) * (double)p->net->nc);
-        double angle = 3.14159265358979323846 * gsl_rng_uniform(p->rng);
-        double lam = p->lambda0 + (p->delta_lambda > 0 ? gsl_ran_gaussian_ziggurat(p->rng, p->delta_lambda) : 0);
-        st = vx_network_divide(p->net, c0 < p->net->nc ? c0 : p->net->nc - 1, angle, lam, time);
-        if (st == VX_OK) break;
-        if (st == VX_ERR_NOMEM) goto out;
-      }
-      if (st != VX_OK) goto out;
-      p->counts.divisions++;
-    }
-    *changed = 1;
-    p->t_topology += vx__now() - t0;
-    return vx__notify(p, VX_PHASE_TOPOLOGY);
-  }
-  st = VX_OK;
-out:
-  p->t_topology += vx__now() - t0;
+  o.delta_lambda = p->opt.delta_lambda;
+  p->topology_clock = vx__now();
+  st = vx_topology_pass(p->net, &o, &p->random, p->time, vx__on_class, p, &p->counts, changed);
+  p->t_topology += vx__now() - p->topology_clock;
   return st;
 }
 
 /* VX_DYNAMICS_OVERDAMPED (overdamped.c, docs/protocol.md "Dynamics"):
- * instead of force balance, integrate xi dR/dt = -dW/dR over the sub-step;
- * a bond falling below l_t1 or a cell below a_min interrupts the
- * integration for one topology round at that instant. */
-static vx_status vx__overdamped_substep(vx_protocol *p, double dt)
+ * instead of force balance, integrate xi dR/dt = -dW/dR over the sub-step
+ * from the current time to t_end; a bond falling below l_t1 or a cell
+ * below a_min interrupts the integration for one topology round at that
+ * instant, which is the time observers and events see. */
+static vx_status vx__overdamped_substep(vx_protocol *p, double dt, double t_end)
 {
-  double left = dt, h = p->opt.integrator_dt;
+  double left = dt, h = p->opt.integrator_dt, t_start = p->time;
   double ka = p->net->mech.K * p->net->mech.A0;
   vx_status st;
   if (h == 0) h = VX_AUTO_STEP_FRACTION * p->opt.friction / (ka > 0 ? ka : 1.0);
@@ -428,15 +529,17 @@ static vx_status vx__overdamped_substep(vx_protocol *p, double dt)
     p->last_relaxations++;
     if (st != VX_OK) return st;
     left = stopped ? left - adv : 0;
+    p->time = left > 0 ? t_start + (dt - left) : t_end;
     if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
-    if (p->opt.topology && (st = vx__topology_round(p, p->time + dt - left, &changed)) != VX_OK)
-      return st;
+    if (p->opt.topology && (st = vx__topology_round(p, &changed)) != VX_OK) return st;
   }
   return VX_OK;
 }
 
-/* One sub-step: box, force balance, topology rounds. */
-static vx_status vx__substep(vx_protocol *p, double dt)
+/* One sub-step of length dt ending at t_end: box, force balance, topology
+ * rounds. The state it leaves, and everything observers and the event log
+ * see in it, belongs to t_end. */
+static vx_status vx__substep(vx_protocol *p, double dt, double t_end)
 {
   vx_status st;
   int round;
@@ -444,7 +547,8 @@ static vx_status vx__substep(vx_protocol *p, double dt)
   st = vx__box_step(p, dt);
   p->t_box += vx__now() - t0;
   if (st != VX_OK) return st;
-  if (p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) return vx__overdamped_substep(p, dt);
+  if (p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) return vx__overdamped_substep(p, dt, t_end);
+  p->time = t_end;
   st = vx__relax(p);
   /* a relaxation that fails because a bond collapses is resolved by the
    * T1 merge below; anything else is a failure of this sub-step */
@@ -458,7 +562,7 @@ static vx_status vx__substep(vx_protocol *p, double dt)
   if (!p->opt.topology) return st;
   for (round = 0; round < p->opt.max_topology_rounds; round++) {
     int changed = 0;
-    vx_status ts = vx__topology_round(p, p->time + dt, &changed);
+    vx_status ts = vx__topology_round(p, &changed);
     if (ts != VX_OK) return ts;
     if (!changed) return st;
     st = vx__relax(p);
@@ -467,7 +571,7 @@ static vx_status vx__substep(vx_protocol *p, double dt)
   }
   return st == VX_OK ? vx__fail(VX_ERR_NOT_CONVERGED,
                                 "topology changes did not settle in %d rounds at t = %g",
-                                p->opt.max_topology_rounds, p->time + dt)
+                                p->opt.max_topology_rounds, p->time)
                      : st;
 }
 
@@ -479,21 +583,27 @@ static void vx__swap_networks(vx_network *a, vx_network *b)
   *b = t;
 }
 
-/* Save the restorable part of the protocol state. */
+/* The restorable part of the protocol state at the start of a step. */
 typedef struct {
-  double rho, gamma;
+  double rho, gamma, time;
   vx_event_counts counts;
 } vx_protocol_mark;
 
-vx_status vx_protocol_step(vx_protocol *p)
+static void vx__mark_restore(vx_protocol *p, const vx_protocol_mark *m)
+{
+  p->rho = m->rho;
+  p->gamma = m->gamma;
+  p->time = m->time;
+  p->counts = m->counts;
+}
+
+/* Start of a step: START, the schedule, the event log, the OU update of the
+ * tensions (those before it saved in lam_saved) and the snapshot of the
+ * balanced state with the new tensions. */
+static vx_status vx__step_begin(vx_protocol *p)
 {
   vx_status st;
-  double dt, t0;
-  int depth, n = 1, k;
-  vx_protocol_mark mark;
-  double *lam_before;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_step: protocol is NULL");
-  dt = p->opt.dt;
+  double t0;
   if (!p->started) {
     if ((st = vx__notify(p, VX_PHASE_START)) != VX_OK) return st;
     p->started = 1;
@@ -516,61 +626,83 @@ vx_status vx_protocol_step(vx_protocol *p)
     p->lam_saved = q;
     p->lam_cap = p->net->nb ? p->net->nb : 1;
   }
-  lam_before = p->lam_saved;
-  memcpy(lam_before, p->net->tension, p->net->nb * sizeof(double));
+  memcpy(p->lam_saved, p->net->tension, p->net->nb * sizeof(double));
   t0 = vx__now();
-  vx__ou_step(p, dt);
+  st = vx__ou_apply(p->net, p->lambda0, p->opt.delta_lambda, p->opt.dt, p->opt.tau, &p->random);
   p->t_tensions += vx__now() - t0;
   /* snapshot for sub-stepping / failure: the last balanced state (with
    * the new tensions) */
   vx_network_destroy(p->snapshot);
   p->snapshot = NULL;
-  if ((st = vx_network_clone(&p->snapshot, p->net)) != VX_OK) {
-    memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-    return st;
-  }
-  mark.rho = p->rho;
-  mark.gamma = p->gamma;
-  mark.counts = p->counts;
+  if (st == VX_OK) st = vx_network_clone(&p->snapshot, p->net);
+  if (st != VX_OK) memcpy(p->net->tension, p->lam_saved, p->net->nb * sizeof(double));
+  return st;
+}
+
+/* Undo a failed attempt: the snapshot becomes the network again (and a
+ * fresh copy of it the snapshot), the marked state is restored. */
+static vx_status vx__step_undo(vx_protocol *p, const vx_protocol_mark *m)
+{
+  vx_status st;
+  vx__swap_networks(p->net, p->snapshot);
+  vx_network_destroy(p->snapshot);
+  p->snapshot = NULL;
+  vx__mark_restore(p, m);
+  st = vx_network_clone(&p->snapshot, p->net);
+  if (st != VX_OK) memcpy(p->net->tension, p->lam_saved, p->net->nb * sizeof(double));
+  return st;
+}
+
+/* The attempts of a step: n = 1, 2, 4, ... sub-steps; sub-step k of n
+ * sees the time t0 + k dt / n. A retry is announced as VX_PHASE_RETRY on
+ * the restored network. */
+static vx_status vx__step_attempts(vx_protocol *p, const vx_protocol_mark *m, int *n)
+{
+  double dt = p->opt.dt;
+  vx_status st = VX_OK;
+  int depth, k;
   for (depth = 0; depth <= p->opt.max_substep_depth; depth++) {
-    n = 1 << depth;
+    *n = 1 << depth;
+    p->last_substeps = *n;
     p->last_relaxations = 0;
-    for (k = 0, st = VX_OK; k < n && st == VX_OK; k++) st = vx__substep(p, dt / n);
-    if (st == VX_OK) break;
-    if (st == VX_ERR_NOMEM || depth == p->opt.max_substep_depth) break;
+    if (depth > 0 && (st = vx__notify(p, VX_PHASE_RETRY)) != VX_OK) return st;
+    for (k = 1, st = VX_OK; k <= *n && st == VX_OK; k++)
+      st = vx__substep(p, dt / *n, m->time + (double)k * dt / *n);
+    if (st == VX_OK || st == VX_ERR_NOMEM || depth == p->opt.max_substep_depth) return st;
     /* an unstable overdamped integration is not cured by shorter steps of
      * the protocol (the Euler step is set by integrator_dt) */
-    if (st == VX_ERR_NUMERIC && p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) break;
+    if (st == VX_ERR_NUMERIC && p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) return st;
     /* undo and retry with twice as many sub-steps */
-    vx__swap_networks(p->net, p->snapshot);
-    vx_network_destroy(p->snapshot);
-    p->snapshot = NULL;
-    p->rho = mark.rho;
-    p->gamma = mark.gamma;
-    p->counts = mark.counts;
-    {
-      vx_status cs = vx_network_clone(&p->snapshot, p->net);
-      if (cs != VX_OK) {
-        memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-            return cs;
-      }
-    }
+    if ((st = vx__step_undo(p, m)) != VX_OK) return st;
   }
+  return st;
+}
+
+vx_status vx_protocol_step(vx_protocol *p)
+{
+  vx_status st;
+  int n = 1;
+  vx_protocol_mark mark;
+  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_step: protocol is NULL");
+  if ((st = vx__step_begin(p)) != VX_OK) return st;
+  mark.rho = p->rho;
+  mark.gamma = p->gamma;
+  mark.time = p->time;
+  mark.counts = p->counts;
+  st = vx__step_attempts(p, &mark, &n);
   if (st != VX_OK) {
     char msg[512];
     snprintf(msg, sizeof msg, "%s", vx_last_error());
-    vx__swap_networks(p->net, p->snapshot);
-    memcpy(p->net->tension, lam_before, p->net->nb * sizeof(double));
-    p->rho = mark.rho;
-    p->gamma = mark.gamma;
-    p->counts = mark.counts;
+    if (p->snapshot) vx__swap_networks(p->net, p->snapshot);
+    memcpy(p->net->tension, p->lam_saved, p->net->nb * sizeof(double));
+    vx__mark_restore(p, &mark);
     return vx__fail(st, "step at t = %g failed with %d sub-steps (network restored to the last "
                         "balanced state): %s",
                     p->time, n, msg);
   }
-  p->last_substeps = n;
   p->step++;
-  p->time = p->t_origin + (double)p->step * dt;
+  /* exactly t_origin + step dt, whatever the sub-steps summed to */
+  p->time = p->t_origin + (double)p->step * p->opt.dt;
   if (p->step % p->opt.record_interval == 0 && (st = vx__notify(p, VX_PHASE_STEP_END)) != VX_OK)
     return st;
   return VX_OK;

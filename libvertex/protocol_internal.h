@@ -1,31 +1,33 @@
-/* Private state of vx_protocol (protocol.c, checkpoint.c, triangulation
- * attachment). */
+/* Private state of vx_protocol (protocol.c, checkpoint.c). */
 #ifndef VX_PROTOCOL_INTERNAL_H
 #define VX_PROTOCOL_INTERNAL_H
 
 #include <gsl/gsl_rng.h>
 
 #include "energy.h"
+#include "random.h"
 #include "vertex/protocol.h"
 #include "topology_internal.h"
 
-#define VX_MAX_HOOKS 9 /* slot 0: user observer; then attached analysers */
-
+/* An observer: the user slot of vx_protocol_set_observer() (id 0) or one
+ * added by vx_protocol_add_observer() (id >= 1, never reused). */
 typedef struct {
   vx_observer_fn fn;
   void *ctx;
+  int id;
 } vx_hook;
 
 struct vx_protocol {
-  vx_protocol_options opt;
+  vx_protocol_options opt; /* the one stored copy of every option (delta_lambda included) */
   vx_network *net; /* borrowed */
   vx_solver *solver;
   gsl_rng *rng;
+  vx_random random; /* the protocol's noise source over rng, for the topology module */
   /* the tensions before this step's OU update, restored if the step fails
    * (kept between steps: no allocation per step once grown) */
   double *lam_saved;
   size_t lam_cap;
-  double lambda0, delta_lambda;
+  double lambda0; /* opt.lambda0 resolved (NaN: the network's Lambda0) */
 
   /* box protocol */
   vx_box_mode mode;
@@ -35,7 +37,8 @@ struct vx_protocol {
   vx_schedule_fn schedule;
   void *schedule_ctx;
 
-  /* time */
+  /* time: between steps t_origin + step dt; within a step the time of the
+   * current sub-step */
   double time, t_origin;
   long step;
 
@@ -43,18 +46,20 @@ struct vx_protocol {
   vx_relax_stats last_stats;
   int last_substeps, last_relaxations;
 
-  vx_hook hooks[VX_MAX_HOOKS];
-  int nhooks, started;
+  /* observers: the user slot first, then the added ones in order */
+  vx_hook user;
+  vx_hook *obs;
+  size_t nobs, cap_obs;
+  int next_obs_id, notifying, started;
 
   vx_network *snapshot; /* last balanced state, for sub-stepping */
 
   /* wall time split [s] */
   double t_tensions, t_box, t_solver, t_topology, t_observers;
+  double topology_clock; /* start of the running topology interval */
 };
 
 vx_status vx__protocol_validate(const vx_protocol_options *o);
 vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol_options *o);
-/* Attach an internal observer (the triangulation analyser). */
-vx_status vx__protocol_add_hook(vx_protocol *p, vx_observer_fn fn, void *ctx);
 
 #endif

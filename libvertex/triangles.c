@@ -5,7 +5,7 @@
  * or over recorded frames. Conventions chosen where triangles.md leaves a
  * choice are listed in docs/triangles.md. */
 #include "network_internal.h"
-#include "protocol_internal.h"
+#include "vertex/protocol.h"
 #include "vertex/topology.h"
 #include "vertex/triangulation.h"
 
@@ -1503,15 +1503,20 @@ static vx_status vx__hook(void *ctx, const vx_network *net, vx_phase phase,
     a->s.time = obs->time;
     return VX_OK;
   }
+  if (phase == VX_PHASE_RETRY) {
+    /* the protocol undid the step and starts it over on its restored
+     * network: back to the state saved at the step's first notification */
+    if (a->cp_valid && obs->step == a->cp_step && a->dirty) {
+      if ((st = vx__restore(a, net)) != VX_OK) return st;
+      a->dirty = 0;
+    }
+    return VX_OK;
+  }
   if (phase != VX_PHASE_RELAXED && phase != VX_PHASE_TOPOLOGY)
     return vx__fail(VX_ERR_INVALID_ARG, "analyser observer: unknown phase %d", (int)phase);
-  /* the first notification of a step saves the state; a step that starts
-   * over (its first relaxation again, after notifications of this step)
-   * was retried by the protocol on its restored network */
+  /* the first notification of a step saves the state */
   if (!a->cp_valid || obs->step != a->cp_step) {
     if ((st = vx__checkpoint(a, obs->step)) != VX_OK) return st;
-  } else if (phase == VX_PHASE_RELAXED && obs->relaxations == 1 && a->dirty) {
-    if ((st = vx__restore(a, net)) != VX_OK) return st;
   }
   a->dirty = 1;
   if (phase == VX_PHASE_RELAXED) return vx__advance(a, net, obs->time);
@@ -1525,19 +1530,19 @@ static vx_status vx__hook(void *ctx, const vx_network *net, vx_phase phase,
   }
 }
 
+/* The analyser is an ordinary observer of the protocol (public API only). */
 vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a)
 {
-  int i;
+  vx_status st;
   if (!p || !a) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_attach: NULL argument");
-  for (i = 0; i < p->nhooks; i++)
-    if (p->hooks[i].fn == vx__hook && p->hooks[i].ctx == a)
-      return vx__fail(VX_ERR_INVALID_ARG,
-                      "vx_protocol_attach: this analyser is already attached to the protocol");
   if (a->fed == VX_FED_FRAMES)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_attach: this analyser is fed with frames (vx_analyser_feed_frame)");
-  a->cp_valid = 0;
-  return vx__protocol_add_hook(p, vx__hook, a);
+  st = vx_protocol_add_observer(p, vx__hook, a, NULL);
+  if (st == VX_ERR_INVALID_ARG)
+    return vx__fail(st, "vx_protocol_attach: %s", vx_last_error());
+  if (st == VX_OK) a->cp_valid = 0;
+  return st;
 }
 
 /* ------------------------------------------------------------------------

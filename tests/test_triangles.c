@@ -1123,8 +1123,8 @@ static void test_rollback(void)
   a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
   VXT_STATUS(vx_protocol_attach(p, a), VX_OK, "attach");
   VXT_STATUS(vx_protocol_attach(p, a), VX_ERR_INVALID_ARG, "attach twice");
-  fn = p->hooks[p->nhooks - 1].fn;
-  ctx = p->hooks[p->nhooks - 1].ctx;
+  fn = p->obs[p->nobs - 1].fn;
+  ctx = p->obs[p->nobs - 1].ctx;
   memset(&ob, 0, sizeof ob);
   VXT_STATUS(fn(ctx, net, VX_PHASE_START, &ob), VX_OK, "start");
   vx_network_clone(&snap, net);
@@ -1144,6 +1144,9 @@ static void test_rollback(void)
     *net = *snap;
     *snap = tmp;
   }
+  ob.relaxations = 0;
+  ob.substeps = 2;
+  VXT_STATUS(fn(ctx, net, VX_PHASE_RETRY, &ob), VX_OK, "retry");
   ob.relaxations = 1;
   vx_network_deform(net, &F2);
   VXT_STATUS(fn(ctx, net, VX_PHASE_RELAXED, &ob), VX_OK, "relaxed (attempt 2)");

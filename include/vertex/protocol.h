@@ -11,8 +11,11 @@
  * 4. topology changes (T1 merges and splits, extrusions, divisions), each
  *    followed by force balance, until nothing changes.
  * A step whose affine map would invert a cell, or whose force balance
- * fails, is split into sub-steps; the protocol never accepts an unbalanced
- * state silently.
+ * fails, is undone and split into sub-steps (observers are told with
+ * ::VX_PHASE_RETRY); the protocol never accepts an unbalanced state
+ * silently. Sub-step k of n (k = 1..n) belongs to the time t + k dt / n:
+ * observers and the topology events within it see that time; at the end
+ * of the step the time is exactly t_origin + steps dt.
  *
  * A protocol borrows its network (which must outlive it) and owns one
  * random number generator, seeded from the options: the same seed and
@@ -53,11 +56,11 @@ typedef struct vx_protocol_options {
   size_t struct_size;        /**< sizeof(vx_protocol_options), set by _init. */
   double dt;                 /**< Time step [tau_Lambda]. Default 0.01 (Table I). */
   double tau;                /**< OU correlation time tau_Lambda. Default 1. */
-  double delta_lambda;       /**< Stationary std of the tensions DeltaLambda [K A0^{3/2}]. Default 0.06 (Table I); 0 switches the noise off. */
-  double lambda0;            /**< Mean tension Lambda0 of the OU process; NaN (default) means the network's vx_mechanics.Lambda0. */
+  double delta_lambda;       /**< Stationary std of the tensions DeltaLambda [K A0^{3/2}]. Default ::VX_TABLE1_DELTA_LAMBDA = 0.06; 0 switches the noise off. Also the standard deviation of the tension of every new bond (the protocol's one copy of DeltaLambda; vx_protocol_set_delta_lambda() changes it). */
+  double lambda0;            /**< Mean tension Lambda0 of the OU process and of new bonds; NaN (default) means the network's vx_mechanics.Lambda0. */
   unsigned long seed;        /**< Seed of the protocol's generator (GSL mt19937). Default 1. */
   int topology;              /**< Apply T1 transitions, extrusions and divisions (1, default) or freeze the topology (0). */
-  vx_topology_options topo;  /**< Topology thresholds (see vertex/topology.h); defaults from vx_topology_options_init(). */
+  vx_topology_options topo;  /**< Topology thresholds (see vertex/topology.h); defaults from vx_topology_options_init(). Its lambda0 and delta_lambda are not used: new bonds get the protocol's tension law N(lambda0, delta_lambda^2). */
   vx_solver_options solver;  /**< Force balance; defaults from vx_solver_options_init(). */
   int record_interval;       /**< The observer is called every this many steps. Default 1. */
   int max_substep_depth;     /**< A failing step is halved up to this many times (2^depth sub-steps). Default 6. */
@@ -73,7 +76,7 @@ typedef struct vx_protocol_options {
  * @since 0.1
  */
 typedef struct vx_observables {
-  double time;          /**< Simulated time [tau_Lambda]. */
+  double time;          /**< Simulated time [tau_Lambda]; within a step the time of the current sub-step. */
   long step;            /**< Steps taken. */
   double lx;            /**< Box Lx (h = [[lx, skew], [0, ly]]). */
   double ly;            /**< Box Ly. */
@@ -85,8 +88,8 @@ typedef struct vx_observables {
   vx_nematic shear_stress; /**< Its symmetric traceless part Sigma~. */
   vx_event_counts counts;  /**< Cumulative topology events. */
   vx_relax_stats solver;   /**< Statistics of the last force balance. */
-  int substeps;         /**< Sub-steps the last step needed (1 = none). */
-  int relaxations;      /**< Force balances in the last step (1 + topology rounds). */
+  int substeps;         /**< Sub-steps of the current attempt of the step (within a step), or of the last step (1 = none). */
+  int relaxations;      /**< Force balances so far in the current attempt of the step, or in the last step (1 + topology rounds). */
 } vx_observables;
 
 /**
@@ -97,12 +100,21 @@ typedef enum vx_phase {
   VX_PHASE_START = 0,      /**< Once, before the first step (and after vx_protocol_load()). */
   VX_PHASE_RELAXED = 1,    /**< Vertices and box moved at fixed topology (a continuous motion). */
   VX_PHASE_TOPOLOGY = 2,   /**< The topology changed at fixed positions; the new events are the last entries of the network's event log. */
-  VX_PHASE_STEP_END = 3    /**< The step is complete (every record_interval steps). */
+  VX_PHASE_STEP_END = 3,   /**< The step is complete (every record_interval steps). */
+  VX_PHASE_RETRY = 4       /**< The step failed and was undone: the network is back at its state at the start of the step (after the tension update) and the step starts over with vx_observables::substeps sub-steps. @since 0.3 */
 } vx_phase;
 
 /**
  * @brief An observer: called with the borrowed network at each phase. A
  *        non-zero vx_status return aborts the step with that status.
+ *
+ * Phases may be added in later releases (0.3 added ::VX_PHASE_RETRY): an
+ * observer should ignore a phase it does not know. Within a step the
+ * observables' time is that of the current sub-step (see the file
+ * comment); at ::VX_PHASE_TOPOLOGY the events of the class just applied
+ * (extrusions, T1 class, divisions: one notification per class, in that
+ * order) are the last entries of the network's event log. An observer
+ * must not add or remove observers (vx_protocol_add_observer() refuses).
  * @since 0.1
  */
 typedef vx_status (*vx_observer_fn)(void *ctx, const vx_network *net, vx_phase phase,
@@ -168,12 +180,119 @@ VX_API vx_status vx_protocol_set_schedule(vx_protocol *p, vx_schedule_fn fn, voi
 VX_API vx_status vx_protocol_set_delta_lambda(vx_protocol *p, double delta_lambda);
 
 /**
- * @brief Install the observer (NULL removes it). Observers are not saved
- *        in checkpoints.
+ * @brief Install the user observer slot (NULL empties it). Observers are
+ *        not saved in checkpoints.
+ *
+ * The slot is one observer called before those added with
+ * vx_protocol_add_observer(); setting it replaces the previous one. The
+ * next step starts with ::VX_PHASE_START.
  * @return VX_OK; VX_ERR_INVALID_ARG (NULL protocol).
  * @since 0.1
  */
 VX_API vx_status vx_protocol_set_observer(vx_protocol *p, vx_observer_fn fn, void *ctx);
+
+/**
+ * @brief Add an observer; any number can be added (the triangulation
+ *        analyser of vx_protocol_attach() is one).
+ *
+ * Observers are called in the order they were added, after the user slot
+ * of vx_protocol_set_observer(). The next step starts with
+ * ::VX_PHASE_START (to every observer). Observers are not saved in
+ * checkpoints.
+ * @param[in]  p   Protocol.
+ * @param[in]  fn  Observer, not NULL.
+ * @param[in]  ctx Passed to @p fn (borrowed: it must outlive the
+ *                 observer's membership).
+ * @param[out] id  Its id (>= 1, never reused by this protocol), for
+ *                 vx_protocol_remove_observer(); may be NULL. Set to 0 on
+ *                 failure.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p or @p fn, the same @p fn and
+ *         @p ctx already added, called from inside an observer);
+ *         VX_ERR_NOMEM.
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_add_observer(vx_protocol *p, vx_observer_fn fn, void *ctx, int *id);
+
+/**
+ * @brief Remove the observer with id @p id (from vx_protocol_add_observer()).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p, no observer with that id,
+ *         called from inside an observer).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_remove_observer(vx_protocol *p, int id);
+
+/**
+ * @brief The protocol's options as they are now: those it was created (or
+ *        loaded) with, with the changes of the setters below.
+ *
+ * Set @p opts->struct_size first (vx_protocol_options_init() does);
+ * only the layout of that size is written: a caller compiled against the
+ * 0.1 headers gets the 0.1 fields. solver.stop_bond_length is the value
+ * given (0: the protocol stops relaxations at topo.l_t1).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown struct_size).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opts);
+
+/**
+ * @brief Change the dynamics from the next sub-step on.
+ * @param[in] p        Protocol.
+ * @param[in] dynamics ::VX_DYNAMICS_QUASISTATIC or ::VX_DYNAMICS_OVERDAMPED.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p, unknown value).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_set_dynamics(vx_protocol *p, vx_dynamics dynamics);
+
+/**
+ * @brief Change the vertex friction xi of the overdamped dynamics
+ *        [K A0 tau_Lambda] from the next sub-step on.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p; not finite or <= 0).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_set_friction(vx_protocol *p, double friction);
+
+/**
+ * @brief Change the largest explicit Euler step of the overdamped dynamics
+ *        [tau_Lambda] (0: 0.1 xi/(K A0)) from the next sub-step on.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p; not finite or < 0).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_set_integrator_dt(vx_protocol *p, double integrator_dt);
+
+/**
+ * @brief Change the force tolerance of the protocol's force balance
+ *        [K A0^{3/2}] from the next relaxation on (vx_solver_set_tolerance()
+ *        on its solver; solver.force_tolerance of the options).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p p; not finite or <= 0).
+ * @since 0.3
+ */
+VX_API vx_status vx_protocol_set_tolerance(vx_protocol *p, double force_tolerance);
+
+/**
+ * @brief The exact Ornstein-Uhlenbeck step of every bond tension (paper
+ *        Eq. 2), the tension update of a protocol step:
+ *        Lambda <- lambda0 + (Lambda - lambda0) e^{-dt/tau}
+ *                  + delta_lambda sqrt(1 - e^{-2 dt/tau}) xi,
+ *        xi ~ N(0, 1), bonds in index order.
+ *
+ * Exact for any dt: the stationary law N(lambda0, delta_lambda^2) and the
+ * correlation e^{-|t|/tau} do not depend on it. One normal deviate per
+ * bond is drawn from @p noise (none when delta_lambda or dt is 0).
+ * @param[in,out] net          Network whose tensions move.
+ * @param[in]     lambda0      Mean tension [K A0^{3/2}], finite.
+ * @param[in]     delta_lambda Stationary standard deviation, finite, >= 0.
+ * @param[in]     dt           Time step [tau_Lambda], finite, >= 0.
+ * @param[in]     tau          Correlation time [tau_Lambda], finite, > 0.
+ * @param[in]     noise        Normal deviates (::vx_random: its gaussian, or
+ *                             the library's sampler on its uniforms); may
+ *                             be NULL when no deviate is needed.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p net, a parameter out of range,
+ *         no random source when one is needed, a bad number from it: the
+ *         tensions are then unchanged); VX_ERR_NOMEM.
+ * @since 0.3
+ */
+VX_API vx_status vx_network_ou_step(vx_network *net, double lambda0, double delta_lambda,
+                                    double dt, double tau, const vx_random *noise);
 
 /**
  * @brief One time step (see the file comment).
