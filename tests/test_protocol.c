@@ -408,9 +408,356 @@ static void test_options_0_1(void)
   vx_network_destroy(net);
 }
 
+/* Regression (issue 17, bug a): the solver's stop_bond_length is part of
+ * the checkpoint. A value other than l_t1 changes where the relaxation of
+ * a collapsing bond stops (the merge then happens from another state), so
+ * a restart that lost it (and fell back to l_t1, as before format 3) is
+ * not bitwise the uninterrupted run. */
+static void test_checkpoint_stop_bond_length(void)
+{
+  vx_network *n1, *n2 = NULL;
+  vx_protocol *p1, *p2 = NULL;
+  vx_protocol_options o, got;
+  vx_event_counts c1, c2;
+  vx_network_create_hexagonal(&n1, 8, 8, NULL);
+  vx_protocol_options_init(&o);
+  o.seed = 9;
+  o.solver.force_tolerance = 1e-11;
+  o.solver.stop_bond_length = 0.5 * o.topo.l_t1;
+  VXT_STATUS(vx_protocol_create(&p1, n1, &o), VX_OK, "protocol with stop_bond_length l_t1/2");
+  vx_protocol_set_box(p1, VX_BOX_SIMPLE_SHEAR, 0.1);
+  VXT_STATUS(vx_protocol_advance(p1, 2.0), VX_OK, "run to t = 2");
+  VXT_STATUS(vx_protocol_save(p1, "proto_stop.ckpt"), VX_OK, "save");
+  VXT_STATUS(vx_protocol_advance(p1, 2.0), VX_OK, "continue to t = 4");
+  vx_protocol_counts(p1, &c1);
+  VXT_CHECK(c1.merges > 0, "bonds collapsed and merged (%zu merges)", c1.merges);
+  VXT_STATUS(vx_protocol_load(&p2, &n2, "proto_stop.ckpt"), VX_OK, "load");
+  if (p2) {
+    vx_protocol_options_init(&got);
+    VXT_STATUS(vx_protocol_get_options(p2, &got), VX_OK, "options of the loaded protocol");
+    VXT_CHECK(got.solver.stop_bond_length == o.solver.stop_bond_length,
+              "loaded stop_bond_length %.17g = the one set, %.17g",
+              got.solver.stop_bond_length, o.solver.stop_bond_length);
+    VXT_STATUS(vx_protocol_advance(p2, 2.0), VX_OK, "resume to t = 4");
+    vx_protocol_counts(p2, &c2);
+    VXT_CHECK(same_state(n1, n2) && memcmp(&c1, &c2, sizeof c1) == 0,
+              "stop_bond_length != l_t1: resumed run bitwise equal to the uninterrupted one");
+  }
+  remove("proto_stop.ckpt");
+  vx_protocol_destroy(p2);
+  vx_network_destroy(n2);
+  vx_protocol_destroy(p1);
+  vx_network_destroy(n1);
+}
+
+/* An observer that checks the time of every notification and of every
+ * event, and makes chosen steps fail once (an unreachable force tolerance
+ * from their first relaxation on, restored at VX_PHASE_RETRY), so that
+ * they are retried with 2 sub-steps. */
+typedef struct {
+  vx_protocol *p;
+  double dt, tol, t0;
+  size_t log_seen;
+  int sabotaged;
+  long retries, bad_retry, notes_sub, max_k, bad_time, events, events_sub, bad_event, bad_end;
+  long steps;
+} time_check;
+
+static vx_status time_obs(void *ctx, const vx_network *net, vx_phase phase,
+                          const vx_observables *o)
+{
+  time_check *c = ctx;
+  size_t n_ev = vx_network_event_count(net), i;
+  if (phase == VX_PHASE_START || phase == VX_PHASE_STEP_END) {
+    /* the end of a step: exactly step dt (t_origin = 0) */
+    if (phase == VX_PHASE_STEP_END && o->time != (double)o->step * c->dt) c->bad_end++;
+    if (phase == VX_PHASE_STEP_END) c->steps++;
+    c->t0 = o->time;
+    c->log_seen = n_ev;
+    c->sabotaged = 0;
+    return VX_OK;
+  }
+  if (phase == VX_PHASE_RETRY) {
+    c->retries++;
+    /* the restored step: its start time, an empty log, 2 sub-steps */
+    if (o->time != c->t0 || o->substeps != 2 || n_ev != 0) c->bad_retry++;
+    c->log_seen = n_ev;
+    return vx_protocol_set_tolerance(c->p, c->tol);
+  }
+  {
+    /* sub-step k of n belongs to t0 + k dt / n */
+    int n = o->substeps;
+    long k = lround((o->time - c->t0) * n / c->dt);
+    if (k < 1 || k > n || o->time != c->t0 + (double)k * c->dt / n) c->bad_time++;
+    if (n > 1) {
+      c->notes_sub++;
+      if (k > c->max_k) c->max_k = k;
+    }
+    for (i = c->log_seen; phase == VX_PHASE_TOPOLOGY && i < n_ev; i++) {
+      vx_event ev;
+      vx_network_event(net, i, &ev);
+      c->events++;
+      if (n > 1) c->events_sub++;
+      if (ev.time != o->time) c->bad_event++;
+    }
+    c->log_seen = n_ev;
+  }
+  if (phase == VX_PHASE_RELAXED && o->substeps == 1 && o->step % 4 == 1 && !c->sabotaged) {
+    c->sabotaged = 1;
+    return vx_protocol_set_tolerance(c->p, 1e-300);
+  }
+  return VX_OK;
+}
+
+/* Regression (issue 17, bug b): sub-steps advance the protocol time.
+ * Every fourth step is made to fail once and retried with 2 sub-steps;
+ * the notifications of sub-step k must carry t0 + k dt / 2 and every event
+ * the time of the notification that reports it; steps end exactly at
+ * step dt. */
+static void test_substep_time(void)
+{
+  vx_network *net;
+  vx_protocol *p;
+  vx_protocol_options o;
+  time_check c;
+  int id = -1;
+  vx_network_create_hexagonal(&net, 8, 8, NULL);
+  vx_protocol_options_init(&o);
+  o.seed = 21;
+  o.solver.force_tolerance = 1e-11;
+  vx_protocol_create(&p, net, &o);
+  vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, 0.2);
+  memset(&c, 0, sizeof c);
+  c.p = p;
+  c.dt = o.dt;
+  c.tol = o.solver.force_tolerance;
+  VXT_STATUS(vx_protocol_add_observer(p, time_obs, &c, &id), VX_OK, "add the time observer");
+  VXT_STATUS(vx_protocol_advance(p, 1.0), VX_OK, "100 steps, every fourth retried once");
+  VXT_CHECK(c.steps == 100 && c.bad_end == 0 && vx_protocol_time(p) == 100 * o.dt,
+            "%ld steps, every one ending exactly at step dt (%ld did not); time %.17g",
+            c.steps, c.bad_end, vx_protocol_time(p));
+  VXT_CHECK(c.retries == 25 && c.bad_retry == 0,
+            "%ld retries announced by VX_PHASE_RETRY, %ld of them not at the step's start "
+            "with an empty log and 2 sub-steps", c.retries, c.bad_retry);
+  VXT_CHECK(c.bad_time == 0 && c.max_k == 2 && c.notes_sub > 0,
+            "every notification at t0 + k dt/n (%ld were not); %ld in sub-stepped steps, up to "
+            "k = %ld", c.bad_time, c.notes_sub, c.max_k);
+  VXT_CHECK(c.events > 0 && c.events_sub > 0 && c.bad_event == 0,
+            "%ld events (%ld in sub-stepped steps), %ld stamped with another time than their "
+            "notification's", c.events, c.events_sub, c.bad_event);
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
+/* Observers: several, in order, ids never reused, the user slot first;
+ * the wrong calls refused without changing anything. */
+typedef struct {
+  char trace[64];
+  int n;
+  vx_protocol *p;
+  vx_status inner;
+} order_log;
+
+static vx_status obs_mark(order_log *l, char c)
+{
+  if (l->n + 1 < (int)sizeof l->trace) l->trace[l->n++] = c;
+  l->trace[l->n] = 0;
+  return VX_OK;
+}
+static vx_status obs_a(void *ctx, const vx_network *net, vx_phase ph, const vx_observables *o)
+{
+  (void)net;
+  (void)o;
+  return ph == VX_PHASE_STEP_END ? obs_mark(ctx, 'a') : VX_OK;
+}
+static vx_status obs_b(void *ctx, const vx_network *net, vx_phase ph, const vx_observables *o)
+{
+  order_log *l = ctx;
+  (void)net;
+  (void)o;
+  if (ph != VX_PHASE_STEP_END) return VX_OK;
+  /* changing the list from inside an observer is refused */
+  l->inner = vx_protocol_add_observer(l->p, obs_a, NULL, NULL);
+  return obs_mark(l, 'b');
+}
+static vx_status obs_u(void *ctx, const vx_network *net, vx_phase ph, const vx_observables *o)
+{
+  (void)net;
+  (void)o;
+  return ph == VX_PHASE_STEP_END ? obs_mark(ctx, 'u') : VX_OK;
+}
+
+static void test_observers(void)
+{
+  vx_network *net = stiff(4, 4);
+  vx_protocol *p = make(net, 0.01, 0, 0, 1);
+  order_log l;
+  int ia = 0, ib = 0, ic = 0, bad = 7;
+  memset(&l, 0, sizeof l);
+  l.p = p;
+  l.inner = VX_OK;
+  VXT_STATUS(vx_protocol_add_observer(p, obs_a, &l, &ia), VX_OK, "add a");
+  VXT_STATUS(vx_protocol_add_observer(p, obs_b, &l, &ib), VX_OK, "add b");
+  VXT_STATUS(vx_protocol_set_observer(p, obs_u, &l), VX_OK, "the user slot");
+  VXT_CHECK(ia >= 1 && ib > ia, "ids %d, %d", ia, ib);
+  VXT_STATUS(vx_protocol_add_observer(p, obs_a, &l, &bad), VX_ERR_INVALID_ARG,
+             "the same observer twice");
+  VXT_CHECK(bad == 0, "no id on failure");
+  VXT_STATUS(vx_protocol_add_observer(p, NULL, &l, NULL), VX_ERR_INVALID_ARG, "NULL observer");
+  VXT_STATUS(vx_protocol_remove_observer(p, 999), VX_ERR_INVALID_ARG, "unknown id");
+  VXT_STATUS(vx_protocol_step(p), VX_OK, "step");
+  VXT_CHECK(strcmp(l.trace, "uab") == 0, "order: user slot, then as added (%s)", l.trace);
+  VXT_STATUS(l.inner, VX_ERR_INVALID_ARG, "vx_protocol_add_observer from inside an observer");
+  VXT_STATUS(vx_protocol_remove_observer(p, ia), VX_OK, "remove a");
+  VXT_STATUS(vx_protocol_remove_observer(p, ia), VX_ERR_INVALID_ARG, "remove a again");
+  VXT_STATUS(vx_protocol_add_observer(p, obs_a, &l, &ic), VX_OK, "add a again");
+  VXT_CHECK(ic > ib, "a new id (%d), never a reused one", ic);
+  l.n = 0;
+  VXT_STATUS(vx_protocol_step(p), VX_OK, "step");
+  VXT_CHECK(strcmp(l.trace, "uba") == 0, "order after remove and add (%s)", l.trace);
+  vx_protocol_set_observer(p, NULL, NULL);
+  l.n = 0;
+  VXT_STATUS(vx_protocol_step(p), VX_OK, "step");
+  VXT_CHECK(strcmp(l.trace, "ba") == 0, "user slot emptied, the others stay (%s)", l.trace);
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
+/* Options read back, and the setters of what may change during a run:
+ * validated (a refused value changes nothing), visible in
+ * vx_protocol_get_options, kept by checkpoints. */
+static void test_options_setters(void)
+{
+  vx_network *net = stiff(4, 4), *n2 = NULL;
+  vx_protocol *p, *p2 = NULL;
+  vx_protocol_options o, g;
+  vx_protocol_options_init(&o);
+  o.dt = 0.02;
+  o.seed = 33;
+  o.topo.l_t1 = 0.012;
+  o.topo.l_new = 0.03;
+  o.solver.max_pcg_iterations = 9;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
+  vx_protocol_options_init(&g);
+  VXT_STATUS(vx_protocol_get_options(p, &g), VX_OK, "get options");
+  VXT_CHECK(g.dt == 0.02 && g.seed == 33 && g.topo.l_t1 == 0.012 && g.topo.l_new == 0.03 &&
+                g.solver.max_pcg_iterations == 9 && isnan(g.lambda0) &&
+                g.delta_lambda == VX_TABLE1_DELTA_LAMBDA && g.solver.stop_bond_length == 0,
+            "read back as given (lambda0 NaN = the network's, stop_bond_length 0 = l_t1)");
+  VXT_STATUS(vx_protocol_set_dynamics(p, (vx_dynamics)5), VX_ERR_INVALID_ARG, "bad dynamics");
+  VXT_STATUS(vx_protocol_set_friction(p, 0), VX_ERR_INVALID_ARG, "friction 0");
+  VXT_STATUS(vx_protocol_set_friction(p, NAN), VX_ERR_INVALID_ARG, "friction NaN");
+  VXT_STATUS(vx_protocol_set_integrator_dt(p, -1e-4), VX_ERR_INVALID_ARG, "negative Euler step");
+  VXT_STATUS(vx_protocol_set_integrator_dt(p, INFINITY), VX_ERR_INVALID_ARG, "infinite step");
+  VXT_STATUS(vx_protocol_set_tolerance(p, 0), VX_ERR_INVALID_ARG, "tolerance 0");
+  VXT_STATUS(vx_protocol_set_delta_lambda(p, -0.1), VX_ERR_INVALID_ARG, "negative DeltaLambda");
+  VXT_STATUS(vx_protocol_set_tolerance(NULL, 1e-9), VX_ERR_INVALID_ARG, "NULL protocol");
+  vx_protocol_options_init(&g);
+  vx_protocol_get_options(p, &g);
+  VXT_CHECK(g.dynamics == VX_DYNAMICS_QUASISTATIC && g.friction == o.friction &&
+                g.integrator_dt == o.integrator_dt &&
+                g.solver.force_tolerance == o.solver.force_tolerance &&
+                g.delta_lambda == o.delta_lambda,
+            "refused values changed nothing");
+  VXT_STATUS(vx_protocol_set_tolerance(p, 1e-9), VX_OK, "tolerance 1e-9");
+  VXT_STATUS(vx_protocol_set_friction(p, 2e-3), VX_OK, "friction 2e-3");
+  VXT_STATUS(vx_protocol_set_integrator_dt(p, 5e-5), VX_OK, "Euler step 5e-5");
+  VXT_STATUS(vx_protocol_set_dynamics(p, VX_DYNAMICS_OVERDAMPED), VX_OK, "overdamped");
+  VXT_STATUS(vx_protocol_set_delta_lambda(p, 0.01), VX_OK, "DeltaLambda 0.01");
+  VXT_STATUS(vx_protocol_step(p), VX_OK, "an overdamped step after the switch");
+  VXT_STATUS(vx_protocol_save(p, "proto_opts.ckpt"), VX_OK, "save");
+  VXT_STATUS(vx_protocol_load(&p2, &n2, "proto_opts.ckpt"), VX_OK, "load");
+  if (p2) {
+    vx_protocol_options_init(&g);
+    VXT_STATUS(vx_protocol_get_options(p2, &g), VX_OK, "options of the loaded protocol");
+    VXT_CHECK(g.dynamics == VX_DYNAMICS_OVERDAMPED && g.friction == 2e-3 &&
+                  g.integrator_dt == 5e-5 && g.solver.force_tolerance == 1e-9 &&
+                  g.delta_lambda == 0.01 && g.dt == 0.02 && g.seed == 33 &&
+                  g.topo.l_t1 == 0.012 && g.solver.max_pcg_iterations == 9,
+              "the checkpoint keeps the values set during the run");
+    VXT_STATUS(vx_protocol_step(p), VX_OK, "next step");
+    VXT_STATUS(vx_protocol_step(p2), VX_OK, "next step after the restart");
+    VXT_CHECK(same_state(net, n2), "and the restart is bitwise the uninterrupted run");
+  }
+  {
+    /* a caller compiled against 0.1 gets the 0.1 fields only */
+    vx_protocol_options old;
+    memset(&old, 0x5a, sizeof old);
+    old.struct_size = offsetof(vx_protocol_options, dynamics);
+    VXT_STATUS(vx_protocol_get_options(p, &old), VX_OK, "0.1 layout");
+    VXT_CHECK(old.dt == 0.02 && old.seed == 33 && *(unsigned char *)&old.dynamics == 0x5a,
+              "0.1 layout: its fields written, nothing beyond its size");
+    old.struct_size = 3;
+    VXT_STATUS(vx_protocol_get_options(p, &old), VX_ERR_INVALID_ARG, "unknown struct_size");
+  }
+  remove("proto_opts.ckpt");
+  vx_protocol_destroy(p2);
+  vx_network_destroy(n2);
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
+/* vx_network_ou_step, the protocol's tension update (paper Eq. 2), with
+ * a given normal sequence: the formula to round-off, its exact special
+ * cases, and a bad normal leaves the tensions unchanged. */
+typedef struct {
+  const double *xi;
+  int i, n;
+} xi_seq;
+static double xi_next(void *ctx)
+{
+  xi_seq *q = ctx;
+  return q->i < q->n ? q->xi[q->i++] : NAN;
+}
+
+static void test_ou_step(void)
+{
+  vx_network *net = stiff(2, 2);
+  size_t nb = vx_network_bond_count(net), b;
+  const double xi[12] = {0.3, -1.2, 2.5, 0.0, -0.7, 1.1, 0.05, -2.2, 0.9, -0.4, 1.7, -1.0};
+  double before[12], a = exp(-0.05 / 2.0), maxerr = 0;
+  xi_seq q = {xi, 0, 12};
+  vx_random r = {NULL, xi_next, &q};
+  VXT_CHECK(nb == 12, "2x2 network: 12 bonds");
+  for (b = 0; b < nb; b++) {
+    vx_network_set_tension(net, b, 0.1 + 0.01 * (double)b);
+    before[b] = vx_network_tension(net, b);
+  }
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.06, 0.05, 2.0, &r), VX_OK, "OU step");
+  for (b = 0; b < nb; b++) {
+    double want = 0.12 + (before[b] - 0.12) * a + 0.06 * sqrt(1 - a * a) * xi[b];
+    maxerr = fmax(maxerr, fabs(vx_network_tension(net, b) - want));
+    before[b] = vx_network_tension(net, b);
+  }
+  VXT_CHECK(q.i == 12 && maxerr < 1e-16, "one normal per bond, in bond order; formula to "
+            "round-off (max error %.1e)", maxerr);
+  q.i = 0;
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.0, 0.05, 2.0, NULL), VX_OK,
+             "DeltaLambda 0 needs no random source");
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.06, 0.0, 2.0, NULL), VX_OK, "dt 0 is the identity");
+  VXT_CHECK(vx_network_tension(net, 0) == 0.12 + (before[0] - 0.12) * a,
+            "DeltaLambda 0: pure relaxation towards lambda0");
+  for (b = 0; b < nb; b++) before[b] = vx_network_tension(net, b);
+  q.n = 5; /* the sixth normal is NaN */
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.06, 0.05, 2.0, &r), VX_ERR_INVALID_ARG,
+             "a NaN normal half-way");
+  for (b = 0; b < nb && vx_network_tension(net, b) == before[b]; b++) continue;
+  VXT_CHECK(b == nb, "the tensions are unchanged after the failure");
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.06, 0.05, 2.0, NULL), VX_ERR_INVALID_ARG,
+             "noise needed but no source");
+  VXT_STATUS(vx_network_ou_step(net, 0.12, 0.06, 0.05, 0.0, &r), VX_ERR_INVALID_ARG, "tau 0");
+  VXT_STATUS(vx_network_ou_step(net, NAN, 0.06, 0.05, 1.0, &r), VX_ERR_INVALID_ARG, "NaN lambda0");
+  vx_network_destroy(net);
+}
+
 int main(void)
 {
   test_options_0_1();
+  test_checkpoint_stop_bond_length();
+  test_substep_time();
+  test_observers();
+  test_options_setters();
+  test_ou_step();
   test_checkpoint_topology();
   ou_stats(0.05, 400);
   ou_stats(0.001, 40);
