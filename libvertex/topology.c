@@ -1594,7 +1594,10 @@ static vx_status vx__pass_class_end(vx__pass *ps, vx_event_class cls)
   vx_status st;
   if (!ps->on_class || n == 0) return VX_OK;
   if ((st = vx__pass_commit(ps)) != VX_OK) return st;
-  return ps->on_class(ps->ctx, ps->net, cls, ps->net->n_events - n, n);
+  if ((st = ps->on_class(ps->ctx, ps->net, cls, ps->net->n_events - n, n)) != VX_OK)
+    return vx__fail(st, "vx_topology_pass: the report of event class %d stopped the pass (%s): %s",
+                    (int)cls, vx_status_string(st), vx_last_error());
+  return VX_OK;
 }
 
 /* The classes of a pass in the order the triangulation analyser books them

@@ -10,7 +10,9 @@
 #endif
 
 #include "network_internal.h"
+#include "random.h"
 #include "testutil.h"
+#include "vertex/protocol.h"
 #include "vertex/topology.h"
 
 /* ---------------------------------------------------------------------- */
@@ -981,6 +983,199 @@ static void test_constant_cell_number(void)
 }
 
 /* ---------------------------------------------------------------------- */
+/* vx_topology_pass: classes reported one by one (issue 17)                */
+
+typedef struct {
+  int ncls, cls[4], bad, fail_at; /* fail_at: class whose report returns an error, -1 none */
+  size_t nc[4], total;
+  const vx_event_counts *counts;
+  size_t ext_seen, div_seen;
+} class_log;
+
+static vx_status on_class(void *ctx, const vx_network *net, vx_event_class cls, size_t first,
+                          size_t count)
+{
+  class_log *l = ctx;
+  size_t i;
+  if (l->ncls >= 4) return VX_ERR_INVALID_ARG;
+  l->cls[l->ncls] = (int)cls;
+  l->nc[l->ncls++] = net->nc;
+  /* the class's events are the last entries of the log, all of its class */
+  if (first + count != net->n_events || count == 0) l->bad++;
+  for (i = first; i < first + count; i++)
+    if (vx_event_type_class(net->events[i].type) != cls) l->bad++;
+  if (vx_network_check(net) != VX_OK) l->bad++;
+  l->total += count;
+  l->ext_seen = l->counts->extrusions;
+  l->div_seen = l->counts->divisions;
+  return (int)cls == l->fail_at ? VX_ERR_IO : VX_OK;
+}
+
+static double half_gaussian(void *ctx)
+{
+  (void)ctx;
+  return 0.5;
+}
+
+static double nan_gaussian(void *ctx)
+{
+  (void)ctx;
+  return NAN;
+}
+
+static void test_class_reports(void)
+{
+  vx_network *net, *ref, *copy;
+  vx_topology_options o;
+  vx_event_counts cnt, cref;
+  vxt_rng r1 = {77}, r2 = {77};
+  vx_random src = {uniform_cb, NULL, &r1};
+  class_log l;
+  size_t c, nc, b, fresh = 0;
+  int changed = 0;
+  vx_status st;
+  VXT_CHECK(vx_event_type_class(VX_EVENT_EXTRUSION) == VX_EVENT_CLASS_EXTRUSION &&
+                vx_event_type_class(VX_EVENT_DIVISION) == VX_EVENT_CLASS_DIVISION &&
+                vx_event_type_class(VX_EVENT_MERGE) == VX_EVENT_CLASS_T1 &&
+                vx_event_type_class(VX_EVENT_T1) == VX_EVENT_CLASS_T1 &&
+                vx_event_type_class(VX_EVENT_T1_REVERTED) == VX_EVENT_CLASS_T1 &&
+                vx_event_type_class(VX_EVENT_SPLIT) == VX_EVENT_CLASS_T1,
+            "event classes: extrusion, division, and the T1 class for the rest");
+  net = small_cell_network(&c);
+  nc = net->nc;
+  vx_network_clone(&ref, net);
+  vx_topology_options_init(&o);
+  o.a_min = vx_network_cell_area(net, c) + 0.01;
+  memset(&cnt, 0, sizeof cnt);
+  memset(&cref, 0, sizeof cref);
+  memset(&l, 0, sizeof l);
+  l.fail_at = -1;
+  l.counts = &cnt;
+  VXT_STATUS(vx_topology_pass(net, &o, &src, 7.0, on_class, &l, &cnt, &changed), VX_OK,
+             "pass with class reports");
+  VXT_CHECK(l.ncls == 3 && l.cls[0] == VX_EVENT_CLASS_EXTRUSION && l.cls[1] == VX_EVENT_CLASS_T1 &&
+                l.cls[2] == VX_EVENT_CLASS_DIVISION && l.bad == 0,
+            "reported E, T, C (%d classes), each with its own events as the last log entries, "
+            "the network valid at every report (%d problems)", l.ncls, l.bad);
+  VXT_CHECK(l.nc[0] == nc - 1 && l.nc[1] == nc - 1 && l.nc[2] == nc && l.ext_seen == 1 &&
+                l.div_seen == 1 && l.total == net->n_events && changed,
+            "the network and the counts at each report are those after its class");
+  /* the same pass without reports, from the same stream: the same result */
+  VXT_STATUS(vx_topology_apply(ref, &o, uniform_cb, &r2, 7.0, &cref, NULL), VX_OK,
+             "the same pass by vx_topology_apply");
+  VXT_CHECK(identical(net, ref) && !memcmp(&cnt, &cref, sizeof cnt) &&
+                !memcmp(net->events, ref->events, net->n_events * sizeof *net->events),
+            "reported class by class or at once: bitwise the same network, log and counts");
+  vx_network_destroy(net);
+  vx_network_destroy(ref);
+
+  /* a report that fails stops the pass after its class */
+  net = small_cell_network(&c);
+  vx_network_clone(&copy, net);
+  memset(&cnt, 0, sizeof cnt);
+  memset(&l, 0, sizeof l);
+  l.fail_at = VX_EVENT_CLASS_T1;
+  l.counts = &cnt;
+  r1.s = 77;
+  st = vx_topology_pass(net, &o, &src, 7.0, on_class, &l, &cnt, &changed);
+  VXT_STATUS(st, VX_ERR_IO, "the T1 class report fails");
+  VXT_CHECK(l.ncls == 2 && net->nc == nc - 1 && cnt.extrusions == 1 && cnt.divisions == 0 &&
+                changed && vx_network_check(net) == VX_OK,
+            "stopped after the failing report: extrusion and splits kept, no division");
+  vx_network_destroy(net);
+
+  /* a random source with a gaussian callback: every new bond gets
+   * lambda0 + delta_lambda z exactly; a NaN normal is refused atomically */
+  net = copy;
+  vx_network_clone(&copy, net);
+  src.gaussian = half_gaussian;
+  r1.s = 77;
+  VXT_STATUS(vx_topology_pass(net, &o, &src, 7.0, NULL, NULL, NULL, NULL), VX_OK,
+             "pass with a gaussian callback");
+  for (b = 0; b < net->nb; b++) fresh += net->tension[b] == o.lambda0 + o.delta_lambda * 0.5;
+  VXT_CHECK(fresh >= 2, "%zu new bonds (splits and the division's) with tension lambda0 + "
+            "delta_lambda z, z = 0.5 from the callback", fresh);
+  src.gaussian = nan_gaussian;
+  VXT_STATUS(vx_topology_pass(copy, &o, &src, 7.0, NULL, NULL, NULL, NULL), VX_ERR_INVALID_ARG,
+             "a NaN normal");
+  src.uniform = NULL;
+  src.gaussian = half_gaussian;
+  VXT_STATUS(vx_topology_pass(copy, &o, &src, 7.0, NULL, NULL, NULL, NULL), VX_ERR_INVALID_ARG,
+             "divisions need uniforms: a source without them is refused");
+  VXT_STATUS(vx_topology_pass(copy, &o, NULL, 7.0, NULL, NULL, NULL, NULL), VX_ERR_INVALID_ARG,
+             "no source at all");
+  vx_network_destroy(net);
+  vx_network_destroy(copy);
+}
+
+/* The one Gaussian sampler: on a caller's uniforms it reproduces the
+ * protocol's normals bitwise when the uniforms are the protocol's
+ * generator's (vertex/common.h, vx_random), and it never hangs on a
+ * stream that is not random. */
+static double gsl_uniform_cb(void *ctx) { return gsl_rng_uniform((gsl_rng *)ctx); }
+
+typedef struct {
+  double u;
+  long calls;
+} const_stream;
+static double const_uniform(void *ctx)
+{
+  const_stream *c = ctx;
+  c->calls++;
+  return c->u;
+}
+
+static void test_gaussian_sampler(void)
+{
+  gsl_rng *g1 = gsl_rng_alloc(gsl_rng_mt19937), *g2 = gsl_rng_alloc(gsl_rng_mt19937);
+  vx_random over = {gsl_uniform_cb, NULL, g2};
+  vx_network *net, *twin;
+  vx_protocol *p;
+  vx_protocol_options o;
+  long i, differ = 0, bad = 0, limit = 0, most = 0;
+  size_t b;
+  gsl_rng_set(g1, 12345);
+  gsl_rng_set(g2, 12345);
+  for (i = 0; i < 100000; i++) {
+    double z1 = vx__gaussian(g1), z2 = 0;
+    if (vx__random_gaussian(&over, "test", &z2) != VX_OK || z1 != z2) differ++;
+  }
+  VXT_CHECK(differ == 0, "10^5 normals of the sampler on mt19937 and on its uniforms through a "
+            "callback: bitwise equal (%ld differ)", differ);
+  /* the protocol's tension update is that sampler on its generator */
+  vx_network_create_hexagonal(&net, 4, 4, NULL);
+  vx_network_clone(&twin, net);
+  vx_protocol_options_init(&o);
+  o.seed = 4242;
+  o.topology = 0;
+  o.delta_lambda = 0.02;
+  vx_protocol_create(&p, net, &o);
+  VXT_STATUS(vx_protocol_step(p), VX_OK, "one protocol step");
+  gsl_rng_set(g2, 4242);
+  VXT_STATUS(vx_network_ou_step(twin, VX_TABLE1_LAMBDA0, 0.02, o.dt, o.tau, &over), VX_OK,
+             "vx_network_ou_step on a twin generator's uniforms");
+  for (b = 0; b < net->nb && net->tension[b] == twin->tension[b]; b++) continue;
+  VXT_CHECK(b == net->nb, "the protocol's tensions after a step = vx_network_ou_step's, bitwise");
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+  vx_network_destroy(twin);
+  /* constant streams: bounded work, a result or an error, never a hang */
+  for (i = 0; i < 1000; i++) {
+    const_stream cs = {((double)i + 0.5) / 1000.0, 0};
+    vx_random r = {const_uniform, NULL, &cs};
+    double z = 0;
+    vx_status st = vx__random_gaussian(&r, "test", &z);
+    if (st == VX_ERR_INVALID_ARG) limit++;
+    else if (st != VX_OK || !isfinite(z)) bad++;
+    if (cs.calls > most) most = cs.calls;
+  }
+  VXT_CHECK(bad == 0 && most <= 256, "1000 constant streams: %ld refused as not random, the "
+            "others a finite normal; at most %ld uniforms per draw", limit, most);
+  gsl_rng_free(g1);
+  gsl_rng_free(g2);
+}
+
+/* ---------------------------------------------------------------------- */
 /* Acceptance 4: random stress test                                        */
 
 typedef struct stress_result {
@@ -1242,6 +1437,8 @@ int main(void)
   test_extrusion();
   test_division();
   test_constant_cell_number();
+  test_class_reports();
+  test_gaussian_sampler();
   test_collapsed_triangle();
   test_atomicity();
   test_fault_injection();

@@ -1175,6 +1175,93 @@ static void test_rollback(void)
   vx_network_destroy(ref);
 }
 
+/* A real retried step (issue 17): every fifth step is made to fail once
+ * (an unreachable force tolerance from its first relaxation on, restored
+ * at VX_PHASE_RETRY) and redone with 2 sub-steps. The attached analyser
+ * goes back to its state at the start of the step when told by
+ * VX_PHASE_RETRY, so V~ stays the box shear exactly; with extrusions on,
+ * every topology notification holds one class (the topology module
+ * reports extrusions, the T1 class and divisions separately). */
+typedef struct {
+  vx_protocol *p;
+  vx_analyser *a;
+  double rho0, max_dev, tol;
+  long retries, steps;
+  int sabotaged;
+} retry_check;
+
+static vx_status retry_obs(void *ctx, const vx_network *net, vx_phase phase,
+                           const vx_observables *o)
+{
+  retry_check *c = ctx;
+  (void)net;
+  if (phase == VX_PHASE_RETRY) {
+    c->retries++;
+    return vx_protocol_set_tolerance(c->p, c->tol);
+  }
+  if (phase == VX_PHASE_STEP_END) {
+    vx_shear_decomposition d = cum(c->a);
+    double dev = fabs(d.total.xx - (o->rho - c->rho0)) + fabs(d.total.xy);
+    if (dev > c->max_dev) c->max_dev = dev;
+    c->steps++;
+    c->sabotaged = 0;
+  }
+  if (phase == VX_PHASE_RELAXED && o->substeps == 1 && o->step % 5 == 2 && !c->sabotaged) {
+    c->sabotaged = 1;
+    return vx_protocol_set_tolerance(c->p, 1e-300);
+  }
+  return VX_OK;
+}
+
+static void test_protocol_retry(void)
+{
+  vx_network *net = disordered(8, 8, 0.03, 91);
+  vx_protocol *p;
+  vx_protocol_options o;
+  retry_check c;
+  vx_observables ob;
+  vx_analyser_stats st;
+  vx_event_counts cnt;
+  vx_shear_decomposition d;
+  if (!net) return;
+  vx_protocol_options_init(&o);
+  o.seed = 17;
+  o.delta_lambda = 0.08;
+  /* frequent extrusions (docs/topology.md: a_min well below half a cell) */
+  o.topo.a_min = 0.3;
+  o.topo.l_t1 = 0.05;
+  o.topo.l_new = 0.1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
+  vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.2);
+  memset(&c, 0, sizeof c);
+  c.p = p;
+  c.tol = o.solver.force_tolerance;
+  c.a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
+  VXT_STATUS(vx_protocol_attach(p, c.a), VX_OK, "attach");
+  vx_protocol_observables(p, &ob);
+  c.rho0 = ob.rho;
+  vx_protocol_set_observer(p, retry_obs, &c);
+  VXT_STATUS(vx_protocol_advance(p, 3.0), VX_OK, "3 tau, every fifth step retried");
+  vx_analyser_statistics(c.a, &st);
+  vx_protocol_counts(p, &cnt);
+  d = cum(c.a);
+  VXT_CHECK(c.steps == 300 && c.retries == 60 && st.rollbacks == (size_t)c.retries,
+            "%ld retries, %zu analyser rollbacks", c.retries, st.rollbacks);
+  VXT_CHECK(c.max_dev < TOL_EXACT, "with retries: max over %ld steps |V~ - (rho, 0)| = %.1e",
+            c.steps, c.max_dev);
+  VXT_CHECK(cnt.extrusions > 0 && st.extrusion_updates > 0 && st.division_updates > 0 &&
+                st.t1_updates > 0 && st.mixed_updates == 0,
+            "%zu extrusions: %zu extrusion, %zu T1, %zu division updates, %zu mixed", cnt.extrusions,
+            st.extrusion_updates, st.t1_updates, st.division_updates, st.mixed_updates);
+  VXT_CHECK(nrm(d.residual) <
+                1e-3 * (nrm(d.total) + nrm(d.elongation) + nrm(d.t1) + nrm(d.correlation) +
+                        nrm(d.extrusion) + nrm(d.division)),
+            "closure residual %.1e", nrm(d.residual));
+  vx_protocol_destroy(p);
+  vx_analyser_destroy(c.a);
+  vx_network_destroy(net);
+}
+
 /* ---------------------------------------------------------------------- */
 /* 10. Errors                                                             */
 
@@ -1325,6 +1412,7 @@ int main(void)
   test_frames_division_extrusion();
   test_protocol();
   test_rollback();
+  test_protocol_retry();
   test_errors();
   test_closure();
   test_cost();
