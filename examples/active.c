@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define LAMBDA0 0.12 /* paper Table I; the network's vx_mechanics default */
+#define LAMBDA0 VX_TABLE1_LAMBDA0 /* the network's vx_mechanics default */
 #define PI 3.14159265358979323846
 
 void active_defaults(active_params *p, fig_scale scale, int realizations)

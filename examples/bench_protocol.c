@@ -52,7 +52,7 @@ int main(int argc, char **argv)
 {
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
-  double tol = 0, noise = 0.06;
+  double tol = 0, noise = VX_TABLE1_DELTA_LAMBDA;
   int frozen = 0;
   double tau = 100, shear = 0, t0, wall, tt, tb, ts, tp, to;
   unsigned long seed = 1;

@@ -51,6 +51,11 @@ static double normal01(void)
 {
   return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01());
 }
+static double normal_cb(void *ctx)
+{
+  (void)ctx;
+  return normal01();
+}
 
 static vx_network *make(int n, double noise, unsigned long long seed)
 {
@@ -62,7 +67,7 @@ static vx_network *make(int n, double noise, unsigned long long seed)
   }
   rng_state = seed;
   for (b = 0; b < vx_network_bond_count(net); b++)
-    vx_network_set_tension(net, b, 0.12 + noise * normal01());
+    vx_network_set_tension(net, b, VX_TABLE1_LAMBDA0 + noise * normal01());
   return net;
 }
 
@@ -103,12 +108,10 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
 static vx_network *ou_step(const vx_network *balanced, double noise, unsigned long long seed)
 {
   vx_network *net;
-  size_t b;
-  double a = exp(-0.01), s = noise * sqrt(1 - a * a);
+  vx_random r = {NULL, normal_cb, NULL};
   if (vx_network_clone(&net, balanced) != VX_OK) exit(1);
   rng_state = seed + 1;
-  for (b = 0; b < vx_network_bond_count(net); b++)
-    vx_network_set_tension(net, b, 0.12 + (vx_network_tension(net, b) - 0.12) * a + s * normal01());
+  if (vx_network_ou_step(net, VX_TABLE1_LAMBDA0, noise, 0.01, VX_TABLE1_TAU, &r) != VX_OK) exit(1);
   return net;
 }
 

@@ -35,7 +35,7 @@
 
 #define MAX_DL 8
 #define MAX_RATE 12
-#define LAMBDA0 0.12 /* paper Table I; the network's vx_mechanics default */
+#define LAMBDA0 VX_TABLE1_LAMBDA0 /* the network's vx_mechanics default */
 
 typedef struct {
   int n;                  /* n x n cells */

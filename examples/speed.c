@@ -105,7 +105,7 @@ static vx_network *noisy(int nx, int ny, double noise, unsigned long long seed)
     return NULL;
   }
   for (b = 0; b < vx_network_bond_count(net); b++)
-    vx_network_set_tension(net, b, 0.12 + noise * normal01(&r));
+    vx_network_set_tension(net, b, VX_TABLE1_LAMBDA0 + noise * normal01(&r));
   return net;
 }
 
@@ -789,7 +789,7 @@ static int run_features(const fig_args *a, int n, int warm, int meas)
   fprintf(f, "noise\toff\t%.6g\t%.4g\n", c.tensions, c.tensions / step);
   printf("  noise: on %.4f ms (%.2f%%), off %.4f ms (%.2f%%)\n", 1e3 * base.tensions,
          100 * base.tensions / step, 1e3 * c.tensions, 100 * c.tensions / step);
-  vx_protocol_set_delta_lambda(p, 0.06);
+  vx_protocol_set_delta_lambda(p, VX_TABLE1_DELTA_LAMBDA);
   /* the topology rounds of a step with T1s (DeltaLambda 0.06) */
   fprintf(f, "topology(active)\ton\t%.6g\t%.4g\n", base.topology, base.topology / step);
   printf("  topology rounds with T1s: %.4f ms (%.2f%%)\n", 1e3 * base.topology,

@@ -45,9 +45,11 @@ static double uniform01(void *ctx)
   return (double)(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
-static double normal01(rng64 *r)
+/* Box-Muller: the example's normal deviates, for the tension noise and the
+ * tensions of new bonds (one random source, vx_random) */
+static double normal01(void *ctx)
 {
-  double u1 = uniform01(r), u2 = uniform01(r);
+  double u1 = uniform01(ctx), u2 = uniform01(ctx);
   return sqrt(-2.0 * log(1.0 - u1)) * cos(6.283185307179586 * u2);
 }
 
@@ -107,14 +109,14 @@ static double gamma_q(double a, double x)
 
 static int run(const run_params *rp, double l_t1, unsigned long long seed, run_result *out)
 {
-  const double lambda0 = 0.12, dlam = rp->ratio * lambda0, tau = 1.0;
-  const double a = exp(-rp->dt / tau), b = dlam * sqrt(1.0 - a * a); /* exact OU step */
+  const double lambda0 = VX_TABLE1_LAMBDA0, dlam = rp->ratio * lambda0, tau = VX_TABLE1_TAU;
   vx_network *net = NULL;
   vx_solver *solver = NULL;
   vx_solver_options so;
   vx_topology_options to;
   vx_event_counts cnt;
   rng64 rng = {seed};
+  vx_random noise = {uniform01, normal01, &rng};
   long nsteps = (long)floor((rp->warmup + rp->measure) / rp->dt + 0.5);
   long nwarm = (long)floor(rp->warmup / rp->dt + 0.5);
   long per_block = (long)floor(rp->block / rp->dt + 0.5), k;
@@ -140,13 +142,11 @@ static int run(const run_params *rp, double l_t1, unsigned long long seed, run_r
   t_start = (double)clock() / CLOCKS_PER_SEC;
   at_warm = cnt;
   for (k = 0; k < nsteps; k++) {
-    size_t i, e, ne;
+    size_t e, ne;
     int round, changed = 1;
     vx_status st = VX_OK;
-    for (i = 0; i < vx_network_bond_count(net); i++) {
-      double l = vx_network_tension(net, i);
-      vx_network_set_tension(net, i, lambda0 + (l - lambda0) * a + b * normal01(&rng));
-    }
+    /* the exact OU step of the tensions (paper Eq. 2) */
+    if (vx_network_ou_step(net, lambda0, dlam, rp->dt, tau, &noise) != VX_OK) goto fail;
     /* force balance, topology, again until nothing changes (physics.md
      * section 5 steps 3-4); a collapsing bond makes the relaxation fail
      * until the topology pass merges it */
@@ -154,7 +154,7 @@ static int run(const run_params *rp, double l_t1, unsigned long long seed, run_r
       vx_status ts;
       st = vx_solver_relax(solver, net, NULL);
       if (st != VX_OK && st != VX_ERR_NOT_CONVERGED) break;
-      ts = vx_topology_apply(net, &to, uniform01, &rng, (k + 1) * rp->dt, &cnt, &changed);
+      ts = vx_topology_pass(net, &to, &noise, (k + 1) * rp->dt, NULL, NULL, &cnt, &changed);
       if (ts != VX_OK) {
         fprintf(stderr, "topology failed at step %ld: %s\n", k, vx_last_error());
         goto fail;
@@ -255,9 +255,10 @@ int main(int argc, char **argv)
     return 2;
   }
   printf("# T1 rate vs T1 threshold; libvertex %s\n", vx_version());
-  printf("# network %dx%d, fixed box, DeltaLambda/Lambda0 = %g, Lambda0 = 0.12, dt = %g tau, "
+  printf("# network %dx%d, fixed box, DeltaLambda/Lambda0 = %g, Lambda0 = %g, dt = %g tau, "
          "warm-up %g tau, measured %g tau (blocks of %g tau), seed %llu\n",
-         rp.n, rp.n, rp.ratio, rp.dt, rp.warmup, rp.measure, rp.block, rp.seed);
+         rp.n, rp.n, rp.ratio, VX_TABLE1_LAMBDA0, rp.dt, rp.warmup, rp.measure, rp.block,
+         rp.seed);
   printf("# l_new = 2 l_T1, A_min = 0.02, constant cell number; threshold i runs with seed "
          "%llu + i; rates per cell per tau; z = (rate - pooled rate) / standard error\n",
          rp.seed);

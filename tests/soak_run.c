@@ -54,7 +54,7 @@ int main(int argc, char **argv)
     vx_protocol_options o;
     vx_protocol_options_init(&o);
     o.seed = seed;
-    o.delta_lambda = 0.06;
+    o.delta_lambda = VX_TABLE1_DELTA_LAMBDA;
     if (vx_network_create_hexagonal(&net, nx, ny, NULL) != VX_OK) return fail("create");
     if (vx_protocol_create(&p, net, &o) != VX_OK) {
       vx_network_destroy(net);

@@ -114,7 +114,7 @@ static void protocol_round(vx_network *net, bytes *b, int valid)
   unsigned k, steps = 1 + next(b) % 3;
   vx_protocol_options_init(&o);
   o.seed = next(b);
-  o.delta_lambda = 0.06;
+  o.delta_lambda = VX_TABLE1_DELTA_LAMBDA;
   o.solver.force_tolerance = 1e-9;
   st = vx_protocol_create(&p, net, &o);
   if (st != VX_OK) {
