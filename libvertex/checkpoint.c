@@ -83,10 +83,10 @@ static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
     for (i = 0; i < nnz; i++) fprintf(f, "%a%c", vals[i], (i % 8 == 7 || i + 1 == nnz) ? '\n' : ' ');
   }
   /* pending merges of the topology module (they classify later splits) */
-  fprintf(f, "merges %zu\n", p->net->n_merges);
-  for (i = 0; i < p->net->n_merges; i++)
-    fprintf(f, "%ld %ld %ld\n", p->net->merges[3 * i], p->net->merges[3 * i + 1],
-            p->net->merges[3 * i + 2]);
+  fprintf(f, "merges %zu\n", p->net->log.n_merges);
+  for (i = 0; i < p->net->log.n_merges; i++)
+    fprintf(f, "%ld %ld %ld\n", p->net->log.merges[3 * i], p->net->log.merges[3 * i + 1],
+            p->net->log.merges[3 * i + 2]);
   fprintf(f, "network\n");
   return vx__network_print(f, p->net);
 }
@@ -298,9 +298,9 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   }
   if ((st = vx__protocol_new(&p, net, &o)) != VX_OK) goto done;
   if (nm) {
-    vx__free(net->merges);
-    net->merges = merges;
-    net->n_merges = net->cap_merges = nm;
+    vx__free(net->log.merges);
+    net->log.merges = merges;
+    net->log.n_merges = net->log.cap_merges = nm;
     merges = NULL;
   }
   if (rng_n != gsl_rng_size(p->rng)) {

@@ -4,8 +4,6 @@
 
 #include <stddef.h>
 #include "vertex/common.h"
-#include "vertex/network.h"
-#include "vertex/solver.h"
 #include "vertex/version.h"
 
 #define VX_STR2(x) #x

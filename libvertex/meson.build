@@ -12,6 +12,7 @@ vx_sources = files(
   'continuum.c',
   'continuum_fit.c',
   'random.c',
+  'eventlog.c',
   'topology.c',
   'protocol.c',
   'checkpoint.c',

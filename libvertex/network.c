@@ -58,8 +58,7 @@ static void vx__network_free_arrays(vx_network *net)
   vx__free(net->cA0);
   vx__free(net->cGamma);
   vx__free(net->cid);
-  vx__free(net->events);
-  vx__free(net->merges);
+  vx__event_log_free(&net->log);
 }
 
 void vx_network_destroy(vx_network *net)
@@ -157,23 +156,12 @@ vx_status vx_network_clone(vx_network **out, const vx_network *net)
   c->next_cell_id = net->next_cell_id;
   c->next_vertex_id = net->next_vertex_id;
   c->topology_version = net->topology_version;
-  if (net->n_events) {
-    c->events = vx__malloc_array(net->n_events, sizeof(vx_event));
-    if (!c->events) goto nomem;
-    memcpy(c->events, net->events, net->n_events * sizeof(vx_event));
-    c->n_events = c->cap_events = net->n_events;
-  }
-  if (net->n_merges) {
-    c->merges = vx__malloc_array(3 * net->n_merges, sizeof(long));
-    if (!c->merges) goto nomem;
-    memcpy(c->merges, net->merges, 3 * net->n_merges * sizeof(long));
-    c->n_merges = c->cap_merges = net->n_merges;
+  if ((st = vx__event_log_copy(&c->log, &net->log)) != VX_OK) {
+    vx_network_destroy(c);
+    return st;
   }
   *out = c;
   return VX_OK;
-nomem:
-  vx_network_destroy(c);
-  return vx__fail(VX_ERR_NOMEM, "out of memory copying the event log of a network");
 }
 
 size_t vx_network_vertex_count(const vx_network *net) { return net ? net->nv : 0; }

@@ -3,7 +3,13 @@
 #ifndef VX_NETWORK_INTERNAL_H
 #define VX_NETWORK_INTERNAL_H
 
+#include "eventlog.h"
 #include "internal.h"
+#include "vertex/network.h"
+/* transitional: solver_internal.h (owned by the Newton rewrite) finds
+ * vertex/solver.h through this header; it goes when that file includes it
+ * itself (docs/architecture.md, "Dependency picture") */
+#include "vertex/solver.h"
 
 /* A cell edge is encoded as 2*b + r: bond b traversed forward (r = 0,
  * from bond_v[2b] to bond_v[2b+1]) or reversed (r = 1). */
@@ -43,13 +49,8 @@ struct vx_network {
    * solvers know when their sparsity pattern and analysis are stale. */
   unsigned long topology_version;
 
-  /* Topology event log (topology.c): events in the order made, and the
-   * pending merges, 3 longs each (merged vertex id, ids of the two cells
-   * that lost their bond), that classify a later split as T1 or reverted. */
-  struct vx_event *events;
-  size_t n_events, cap_events;
-  long *merges;
-  size_t n_merges, cap_merges;
+  /* Topology event log (eventlog.h; written by topology.c) */
+  vx__event_log log;
 };
 
 /* Start vertex of edge e (as traversed) and its unwrapped vector. */

@@ -504,41 +504,6 @@ static void vx__bond_remove(vx_network *w, int b)
 }
 
 /* ---------------------------------------------------------------------- */
-/* Pending merges: (merged vertex id, ids of the two cells that lost their  */
-/* bond), to tell a T1 from a reverted T1 when the vertex splits            */
-
-static vx_status vx__record_add(vx_network *w, long vid, long a, long b)
-{
-  if (w->n_merges == w->cap_merges) {
-    size_t cap = w->cap_merges ? 2 * w->cap_merges : 16;
-    long *q = vx__realloc_array(w->merges, 3 * cap, sizeof(long));
-    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory recording a merge");
-    w->merges = q;
-    w->cap_merges = cap;
-  }
-  w->merges[3 * w->n_merges] = vid;
-  w->merges[3 * w->n_merges + 1] = a;
-  w->merges[3 * w->n_merges + 2] = b;
-  w->n_merges++;
-  return VX_OK;
-}
-
-/* Remove the record of vertex id vid; returns 1 (and the cells) if found. */
-static int vx__record_take(vx_network *w, long vid, long *a, long *b)
-{
-  size_t i;
-  for (i = 0; i < w->n_merges; i++)
-    if (w->merges[3 * i] == vid) {
-      if (a) *a = w->merges[3 * i + 1];
-      if (b) *b = w->merges[3 * i + 2];
-      w->n_merges--;
-      memmove(&w->merges[3 * i], &w->merges[3 * i + 3], 3 * (w->n_merges - i) * sizeof(long));
-      return 1;
-    }
-  return 0;
-}
-
-/* ---------------------------------------------------------------------- */
 /* Events                                                                  */
 
 static void vx__event_init(vx_event *e, vx_event_type type, double time)
@@ -573,57 +538,47 @@ static vx_status vx__evbuf_push(vx__evbuf *b, const vx_event *e)
 /* ---------------------------------------------------------------------- */
 /* Working copies and commit                                               */
 
-/* Copy of net without its event log (the log is appended to on commit,
- * never copied per operation). */
+/* Copy of net without its events (they are appended to on commit, never
+ * copied per operation); the pending merges are copied. */
 static vx_status vx__work_clone(vx_network *net, vx_network **out)
 {
-  struct vx_event *ev = net->events;
-  size_t n = net->n_events, cap = net->cap_events;
+  vx__event_log log = net->log;
   vx_status st;
-  net->events = NULL;
-  net->n_events = net->cap_events = 0;
+  net->log.events = NULL;
+  net->log.n_events = net->log.cap_events = 0;
   st = vx_network_clone(out, net);
-  net->events = ev;
-  net->n_events = n;
-  net->cap_events = cap;
+  net->log.events = log.events;
+  net->log.n_events = log.n_events;
+  net->log.cap_events = log.cap_events;
   return st;
 }
 
-/* Make work the state of net (keeping net's log, to which the nev events
- * are appended) and free the old state. Fails only before any change. */
+/* Make work the state of net (keeping net's events, to which the nev
+ * events are appended; the pending merges are work's) and free the old
+ * state. Fails only before any change. */
 static vx_status vx__commit(vx_network *net, vx_network *work, const vx_event *ev, size_t nev)
 {
   vx_network old;
-  struct vx_event *log;
-  size_t n, cap;
-  if (net->n_events + nev > net->cap_events) {
-    size_t want = net->n_events + nev;
-    size_t c = net->cap_events ? net->cap_events : 16;
-    vx_event *q;
-    while (c < want) c *= 2;
-    q = vx__realloc_array(net->events, c, sizeof(vx_event));
-    if (!q) {
-      vx_network_destroy(work);
-      return vx__fail(VX_ERR_NOMEM, "out of memory growing the event log to %zu events", want);
-    }
-    net->events = q;
-    net->cap_events = c;
+  vx__event_log log;
+  vx_status st = vx__event_log_reserve(&net->log, nev);
+  if (st != VX_OK) {
+    vx_network_destroy(work);
+    return st;
   }
-  log = net->events;
-  n = net->n_events;
-  cap = net->cap_events;
+  log = net->log;
   old = *net;
   *net = *work;
-  net->events = log;
-  net->n_events = n;
-  net->cap_events = cap;
+  net->log.events = log.events;
+  net->log.n_events = log.n_events;
+  net->log.cap_events = log.cap_events;
   if (nev) {
-    memcpy(&net->events[n], ev, nev * sizeof(vx_event));
-    net->n_events += nev;
+    memcpy(&net->log.events[net->log.n_events], ev, nev * sizeof(vx_event));
+    net->log.n_events += nev;
     net->topology_version = old.topology_version + 1;
   }
-  old.events = NULL;
-  old.n_events = old.cap_events = 0;
+  vx__free(work->log.events); /* none: work descends from vx__work_clone */
+  old.log.events = NULL;      /* net's, kept above */
+  old.log.n_events = old.log.cap_events = 0;
   *work = old;
   vx_network_destroy(work);
   return VX_OK;
@@ -737,8 +692,8 @@ static vx_status vx__op_merge(vx_network *w, int b, double time, vx_event *ev)
   both3 = mi.rm.d == 3 && mi.rn.d == 3;
   /* a merge of a high-order end ends that vertex's T1 bookkeeping: its
    * later splits are plain splits */
-  vx__record_take(w, vidm, NULL, NULL);
-  vx__record_take(w, vidn, NULL, NULL);
+  vx__merge_record_take(&w->log, vidm, NULL, NULL);
+  vx__merge_record_take(&w->log, vidn, NULL, NULL);
   vx__bond_vector(w, b, l);
   P[0] = w->pos[2 * mi.m] + 0.5 * l[0];
   P[1] = w->pos[2 * mi.m + 1] + 0.5 * l[1];
@@ -769,7 +724,7 @@ static vx_status vx__op_merge(vx_network *w, int b, double time, vx_event *ev)
   vx__vertex_remove(w, mi.n);
   newid = w->next_vertex_id++;
   w->vid[vm] = newid;
-  if (both3 && (st = vx__record_add(w, newid, idA, idB)) != VX_OK) return st;
+  if (both3 && (st = vx__merge_record_add(&w->log, newid, idA, idB)) != VX_OK) return st;
   ev->cells_before[0] = idA;
   ev->cells_before[1] = idB;
   ev->vertices_before[0] = vidm;
@@ -918,7 +873,7 @@ static vx_status vx__try_split(vx_network **work, int v, const vx_topology_optio
   if (best) {
     vx_event ev;
     long ca = -1, cb = -1, ida, idb;
-    int rec = vx__record_take(best, w->vid[v], &ca, &cb);
+    int rec = vx__merge_record_take(&best->log, w->vid[v], &ca, &cb);
     size_t k;
     idb = w->cid[r.cell[(best_i0 + r.d - 1) % r.d]]; /* Y, left of a -> b */
     ida = w->cid[r.cell[(best_i2 + r.d - 1) % r.d]]; /* X */
@@ -1072,7 +1027,7 @@ static vx_status vx__op_extrude(vx_network *w, size_t c, double time, vx_event *
   for (k = 0; k < n; k++) vx__bond_remove(w, bonds[k]);
   nout = 0;
   for (k = 0; k < n; k++) {
-    vx__record_take(w, w->vid[verts[k]], NULL, NULL);
+    vx__merge_record_take(&w->log, w->vid[verts[k]], NULL, NULL);
     if (verts[k] != t) rest[nout++] = verts[k];
   }
   vx__sort_desc(rest, nout);
@@ -1594,7 +1549,7 @@ static vx_status vx__pass_class_end(vx__pass *ps, vx_event_class cls)
   vx_status st;
   if (!ps->on_class || n == 0) return VX_OK;
   if ((st = vx__pass_commit(ps)) != VX_OK) return st;
-  if ((st = ps->on_class(ps->ctx, ps->net, cls, ps->net->n_events - n, n)) != VX_OK)
+  if ((st = ps->on_class(ps->ctx, ps->net, cls, ps->net->log.n_events - n, n)) != VX_OK)
     return vx__fail(st, "vx_topology_pass: the report of event class %d stopped the pass (%s): %s",
                     (int)cls, vx_status_string(st), vx_last_error());
   return VX_OK;
@@ -1838,18 +1793,19 @@ size_t vx_network_vertex_degree(const vx_network *net, size_t v)
   return d;
 }
 
-size_t vx_network_event_count(const vx_network *net) { return net ? net->n_events : 0; }
+size_t vx_network_event_count(const vx_network *net) { return net ? net->log.n_events : 0; }
 
 vx_status vx_network_event(const vx_network *net, size_t i, vx_event *ev)
 {
   if (!net || !ev) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_event: NULL argument");
-  if (i >= net->n_events)
-    return vx__fail(VX_ERR_INVALID_ARG, "event %zu out of range (%zu events)", i, net->n_events);
-  *ev = net->events[i];
+  if (i >= net->log.n_events)
+    return vx__fail(VX_ERR_INVALID_ARG, "event %zu out of range (%zu events)", i,
+                    net->log.n_events);
+  *ev = net->log.events[i];
   return VX_OK;
 }
 
 void vx_network_clear_events(vx_network *net)
 {
-  if (net) net->n_events = 0;
+  if (net) net->log.n_events = 0;
 }

@@ -1078,7 +1078,7 @@ static void vx__swap_geoms(vx__geom *a, vx__geom *b)
   *b = t;
 }
 
-static size_t vx__log_count(const vx_network *net) { return net->n_events; }
+static size_t vx__log_count(const vx_network *net) { return net->log.n_events; }
 
 /* Check the geometry of a built state for non-finite values. */
 static vx_status vx__geom_check(const vx__geom *g)
@@ -1403,10 +1403,10 @@ vx_status vx_triangle_shape(const double corners[6], double *area, vx_nematic *q
  * triangles after the extrusion in the T1 term, triangles.md 6.2). */
 static vx_rearrangement vx__classify(const vx_analyser *a, const vx_network *net, int *mixed)
 {
-  size_t n = net->n_events, i, i0 = a->s.log_seen <= n ? a->s.log_seen : 0;
+  size_t n = net->log.n_events, i, i0 = a->s.log_seen <= n ? a->s.log_seen : 0;
   int ext = 0, div = 0, t1 = 0;
   for (i = i0; i < n; i++) {
-    switch (net->events[i].type) {
+    switch (net->log.events[i].type) {
     case VX_EVENT_EXTRUSION: ext = 1; break;
     case VX_EVENT_DIVISION: div = 1; break;
     default: t1 = 1; break;
@@ -1675,10 +1675,10 @@ static vx_status vx__frame_lineage(vx__frame_work *f, const vx_network *net, con
     }
     n = n_lineage;
   } else {
-    f->lin = vx__malloc_array(2 * net->n_events + 1, sizeof *f->lin);
-    if (!f->lin) return vx__nomem("the lineage", net->n_events);
-    for (i = 0; i < net->n_events; i++) {
-      const vx_event *ev = &net->events[i];
+    f->lin = vx__malloc_array(2 * net->log.n_events + 1, sizeof *f->lin);
+    if (!f->lin) return vx__nomem("the lineage", net->log.n_events);
+    for (i = 0; i < net->log.n_events; i++) {
+      const vx_event *ev = &net->log.events[i];
       int k;
       if (ev->type != VX_EVENT_DIVISION) continue;
       for (k = 0; k < 2; k++) {

@@ -90,7 +90,7 @@ static int identical(const vx_network *a, const vx_network *b)
          !memcmp(a->cell_start, b->cell_start, (a->nc + 1) * sizeof(size_t)) &&
          !memcmp(a->cell_edge, b->cell_edge, a->cell_start[a->nc] * sizeof(int)) &&
          !memcmp(a->cid, b->cid, a->nc * sizeof(long)) &&
-         !memcmp(a->cA0, b->cA0, a->nc * sizeof(double)) && a->n_events == b->n_events &&
+         !memcmp(a->cA0, b->cA0, a->nc * sizeof(double)) && a->log.n_events == b->log.n_events &&
          a->next_cell_id == b->next_cell_id && a->next_vertex_id == b->next_vertex_id;
 }
 
@@ -1001,9 +1001,9 @@ static vx_status on_class(void *ctx, const vx_network *net, vx_event_class cls, 
   l->cls[l->ncls] = (int)cls;
   l->nc[l->ncls++] = net->nc;
   /* the class's events are the last entries of the log, all of its class */
-  if (first + count != net->n_events || count == 0) l->bad++;
+  if (first + count != net->log.n_events || count == 0) l->bad++;
   for (i = first; i < first + count; i++)
-    if (vx_event_type_class(net->events[i].type) != cls) l->bad++;
+    if (vx_event_type_class(net->log.events[i].type) != cls) l->bad++;
   if (vx_network_check(net) != VX_OK) l->bad++;
   l->total += count;
   l->ext_seen = l->counts->extrusions;
@@ -1058,13 +1058,13 @@ static void test_class_reports(void)
             "reported E, T, C (%d classes), each with its own events as the last log entries, "
             "the network valid at every report (%d problems)", l.ncls, l.bad);
   VXT_CHECK(l.nc[0] == nc - 1 && l.nc[1] == nc - 1 && l.nc[2] == nc && l.ext_seen == 1 &&
-                l.div_seen == 1 && l.total == net->n_events && changed,
+                l.div_seen == 1 && l.total == net->log.n_events && changed,
             "the network and the counts at each report are those after its class");
   /* the same pass without reports, from the same stream: the same result */
   VXT_STATUS(vx_topology_apply(ref, &o, uniform_cb, &r2, 7.0, &cref, NULL), VX_OK,
              "the same pass by vx_topology_apply");
   VXT_CHECK(identical(net, ref) && !memcmp(&cnt, &cref, sizeof cnt) &&
-                !memcmp(net->events, ref->events, net->n_events * sizeof *net->events),
+                !memcmp(net->log.events, ref->log.events, net->log.n_events * sizeof *net->log.events),
             "reported class by class or at once: bitwise the same network, log and counts");
   vx_network_destroy(net);
   vx_network_destroy(ref);
