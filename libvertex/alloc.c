@@ -68,6 +68,19 @@ void *vx__realloc_array(void *p, size_t n, size_t size)
   return vx__realloc(p, n * size);
 }
 
+int vx__reserve(void **p, size_t *cap, size_t n, size_t sz)
+{
+  void *q;
+  size_t m;
+  if (n <= *cap && *p) return 1;
+  m = n < 16 ? 16 : n + n / 4;
+  q = vx__realloc_array(*p, m, sz);
+  if (!q) return 0;
+  *p = q;
+  *cap = m;
+  return 1;
+}
+
 double vx__now(void)
 {
   struct timespec ts;

@@ -300,7 +300,8 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   if (nm) {
     vx__free(net->log.merges);
     net->log.merges = merges;
-    net->log.n_merges = net->log.cap_merges = nm;
+    net->log.n_merges = nm;
+    net->log.cap_merges = 3 * nm;
     merges = NULL;
   }
   if (rng_n != gsl_rng_size(p->rng)) {

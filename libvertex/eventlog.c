@@ -23,7 +23,8 @@ vx_status vx__event_log_copy(vx__event_log *dst, const vx__event_log *src)
     dst->merges = vx__malloc_array(3 * src->n_merges, sizeof(long));
     if (!dst->merges) goto nomem;
     memcpy(dst->merges, src->merges, 3 * src->n_merges * sizeof(long));
-    dst->n_merges = dst->cap_merges = src->n_merges;
+    dst->n_merges = src->n_merges;
+    dst->cap_merges = 3 * src->n_merges;
   }
   return VX_OK;
 nomem:
@@ -33,26 +34,16 @@ nomem:
 
 vx_status vx__event_log_reserve(vx__event_log *log, size_t n)
 {
-  size_t want = log->n_events + n, c = log->cap_events ? log->cap_events : 16;
-  vx_event *q;
-  if (want <= log->cap_events) return VX_OK;
-  while (c < want) c *= 2;
-  q = vx__realloc_array(log->events, c, sizeof(vx_event));
-  if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory growing the event log to %zu events", want);
-  log->events = q;
-  log->cap_events = c;
+  size_t want = log->n_events + n;
+  if (want && !VX_RESERVE(log->events, log->cap_events, want))
+    return vx__fail(VX_ERR_NOMEM, "out of memory growing the event log to %zu events", want);
   return VX_OK;
 }
 
 vx_status vx__merge_record_add(vx__event_log *log, long vid, long a, long b)
 {
-  if (log->n_merges == log->cap_merges) {
-    size_t cap = log->cap_merges ? 2 * log->cap_merges : 16;
-    long *q = vx__realloc_array(log->merges, 3 * cap, sizeof(long));
-    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory recording a merge");
-    log->merges = q;
-    log->cap_merges = cap;
-  }
+  if (!VX_RESERVE(log->merges, log->cap_merges, 3 * (log->n_merges + 1)))
+    return vx__fail(VX_ERR_NOMEM, "out of memory recording a merge");
   log->merges[3 * log->n_merges] = vid;
   log->merges[3 * log->n_merges + 1] = a;
   log->merges[3 * log->n_merges + 2] = b;

@@ -13,8 +13,8 @@
 typedef struct vx__event_log {
   vx_event *events;
   size_t n_events, cap_events;
-  long *merges;
-  size_t n_merges, cap_merges;
+  long *merges;              /* 3 n_merges longs */
+  size_t n_merges, cap_merges; /* cap_merges counts longs */
 } vx__event_log;
 
 void vx__event_log_free(vx__event_log *log);

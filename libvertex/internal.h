@@ -29,6 +29,11 @@ void vx__free(void *p);
 /* Array helpers with overflow check; return NULL on failure. */
 void *vx__malloc_array(size_t n, size_t size);
 void *vx__realloc_array(void *p, size_t n, size_t size);
+/* Grow *p (keeping its contents) to hold at least n elements of size sz;
+ * *cap is its capacity in elements. Returns 0 (nothing changed) when out of
+ * memory. VX_RESERVE(ptr, cap, n) for a typed pointer. */
+int vx__reserve(void **p, size_t *cap, size_t n, size_t sz);
+#define VX_RESERVE(ptr, cap, n) vx__reserve((void **)&(ptr), &(cap), (n), sizeof *(ptr))
 
 /* The one test of a box mode (boxmode.c): VX_ERR_INVALID_ARG with "fn: what
  * N is not ..." unless mode is a vx_box_mode (other than VX_BOX_FIXED when

@@ -194,49 +194,46 @@ vx_status vx_protocol_set_schedule(vx_protocol *p, vx_schedule_fn fn, void *ctx)
   return VX_OK;
 }
 
+/* The status of a setter: a NULL protocol, else the check of the value. */
+static vx_status vx__setter(const vx_protocol *p, const char *fn, vx_status check)
+{
+  return p ? check : vx__fail(VX_ERR_INVALID_ARG, "%s: protocol is NULL", fn);
+}
+
 vx_status vx_protocol_set_delta_lambda(vx_protocol *p, double dl)
 {
-  vx_status st;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_delta_lambda: protocol is NULL");
-  if ((st = vx__check_delta_lambda(dl)) != VX_OK) return st;
-  p->opt.delta_lambda = dl;
-  return VX_OK;
+  vx_status st = vx__setter(p, "vx_protocol_set_delta_lambda", vx__check_delta_lambda(dl));
+  if (st == VX_OK) p->opt.delta_lambda = dl;
+  return st;
 }
 
 vx_status vx_protocol_set_dynamics(vx_protocol *p, vx_dynamics dynamics)
 {
-  vx_status st;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_dynamics: protocol is NULL");
-  if ((st = vx__check_dynamics(dynamics)) != VX_OK) return st;
-  p->opt.dynamics = dynamics;
-  return VX_OK;
+  vx_status st = vx__setter(p, "vx_protocol_set_dynamics", vx__check_dynamics(dynamics));
+  if (st == VX_OK) p->opt.dynamics = dynamics;
+  return st;
 }
 
 vx_status vx_protocol_set_friction(vx_protocol *p, double friction)
 {
-  vx_status st;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_friction: protocol is NULL");
-  if ((st = vx__check_friction(friction)) != VX_OK) return st;
-  p->opt.friction = friction;
-  return VX_OK;
+  vx_status st = vx__setter(p, "vx_protocol_set_friction", vx__check_friction(friction));
+  if (st == VX_OK) p->opt.friction = friction;
+  return st;
 }
 
-vx_status vx_protocol_set_integrator_dt(vx_protocol *p, double integrator_dt)
+vx_status vx_protocol_set_integrator_dt(vx_protocol *p, double h)
 {
-  vx_status st;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_integrator_dt: protocol is NULL");
-  if ((st = vx__check_integrator_dt(integrator_dt)) != VX_OK) return st;
-  p->opt.integrator_dt = integrator_dt;
-  return VX_OK;
+  vx_status st = vx__setter(p, "vx_protocol_set_integrator_dt", vx__check_integrator_dt(h));
+  if (st == VX_OK) p->opt.integrator_dt = h;
+  return st;
 }
 
-vx_status vx_protocol_set_tolerance(vx_protocol *p, double force_tolerance)
+vx_status vx_protocol_set_tolerance(vx_protocol *p, double tol)
 {
-  vx_status st;
-  if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_tolerance: protocol is NULL");
-  if ((st = vx_solver_set_tolerance(p->solver, force_tolerance)) != VX_OK) return st;
-  p->opt.solver.force_tolerance = force_tolerance;
-  return VX_OK;
+  vx_status st = vx__setter(p, "vx_protocol_set_tolerance",
+                            p ? vx_solver_set_tolerance(p->solver, tol) : VX_OK);
+  if (st == VX_OK) p->opt.solver.force_tolerance = tol;
+  return st;
 }
 
 vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opts)

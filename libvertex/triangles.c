@@ -180,21 +180,6 @@ typedef struct {
   size_t cap_fan;
 } vx__geom;
 
-/* Grow *p to hold n elements of size sz (keeps contents). */
-static int vx__reserve(void **p, size_t *cap, size_t n, size_t sz)
-{
-  void *q;
-  size_t m;
-  if (n <= *cap && *p) return 1;
-  m = n < 16 ? 16 : n + n / 4;
-  q = vx__realloc_array(*p, m, sz);
-  if (!q) return 0;
-  *p = q;
-  *cap = m;
-  return 1;
-}
-
-#define VX_RESERVE(ptr, cap, n) vx__reserve((void **)&(ptr), &(cap), (n), sizeof *(ptr))
 
 static void vx__plan_free(vx__plan *p)
 {

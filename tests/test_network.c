@@ -181,8 +181,31 @@ static void test_deform_clone(void)
   vx_network_destroy(net);
 }
 
+/* The paper's Table I values by name (vertex/common.h), the defaults
+ * that use them, and the one table of box modes. */
+static void test_table1_and_box_modes(void)
+{
+  vx_mechanics m;
+  VXT_CHECK(VX_TABLE1_K == 1.0 && VX_TABLE1_A0 == 1.0 && VX_TABLE1_GAMMA == 0.04 &&
+                VX_TABLE1_LAMBDA0 == 0.12 && VX_TABLE1_DELTA_LAMBDA == 0.06 &&
+                VX_TABLE1_SIGMA_A == 0.04 && VX_TABLE1_DT == 0.01 && VX_TABLE1_TAU == 1.0,
+            "VX_TABLE1_*: K 1, A0 1, Gamma 0.04, Lambda0 0.12, DeltaLambda 0.06, Sigma_a 0.04, "
+            "dt 0.01, tau 1 (paper Table I)");
+  vx_mechanics_init(&m);
+  VXT_CHECK(m.K == VX_TABLE1_K && m.A0 == VX_TABLE1_A0 && m.Gamma == VX_TABLE1_GAMMA &&
+                m.Lambda0 == VX_TABLE1_LAMBDA0 && m.Sigma_a == 0,
+            "vx_mechanics_init: the Table I values, no active stress");
+  VXT_CHECK(!strcmp(vx_box_mode_name(VX_BOX_FIXED), "fixed") &&
+                !strcmp(vx_box_mode_name(VX_BOX_PURE_SHEAR), "pure_shear") &&
+                !strcmp(vx_box_mode_name(VX_BOX_SIMPLE_SHEAR), "simple_shear") &&
+                vx_box_mode_name((vx_box_mode)3) == NULL &&
+                vx_box_mode_name((vx_box_mode)-1) == NULL,
+            "box mode names; NULL for a value that is not a box mode");
+}
+
 int main(void)
 {
+  test_table1_and_box_modes();
   test_ground_state();
   test_bad_input();
   test_deform_clone();

@@ -1026,10 +1026,19 @@ static void test_frames_division_extrusion(void)
 /* ---------------------------------------------------------------------- */
 /* 9. The protocol attachment                                             */
 
+/* The user observer of the protocol tests: the largest deviation of the
+ * analysers' V~ from the box shear at the end of a step; with `every` > 0
+ * it also makes the steps 2, 2 + every, ... fail once (an unreachable
+ * force tolerance from their first relaxation on, restored at
+ * VX_PHASE_RETRY) so that the protocol retries them with 2 sub-steps. */
 typedef struct {
   vx_analyser *a[2];
   double rho0, max_dev;
   long steps;
+  vx_protocol *p;
+  double tol;
+  long every, retries;
+  int sabotaged;
 } proto_check;
 
 static vx_status proto_obs(void *ctx, const vx_network *net, vx_phase phase,
@@ -1038,9 +1047,19 @@ static vx_status proto_obs(void *ctx, const vx_network *net, vx_phase phase,
   proto_check *pc = ctx;
   int k;
   (void)net;
+  if (phase == VX_PHASE_RETRY) {
+    pc->retries++;
+    return vx_protocol_set_tolerance(pc->p, pc->tol);
+  }
+  if (phase == VX_PHASE_RELAXED && pc->every && o->substeps == 1 && o->step % pc->every == 2 &&
+      !pc->sabotaged) {
+    pc->sabotaged = 1;
+    return vx_protocol_set_tolerance(pc->p, 1e-300);
+  }
   if (phase != VX_PHASE_STEP_END) return VX_OK;
   pc->steps++;
-  for (k = 0; k < 2; k++) {
+  pc->sabotaged = 0;
+  for (k = 0; k < 2 && pc->a[k]; k++) {
     vx_shear_decomposition d = cum(pc->a[k]);
     /* pure shear: the exact box shear is (rho - rho0, 0) */
     double dev = fabs(d.total.xx - (o->rho - pc->rho0)) + fabs(d.total.xy);
@@ -1176,49 +1195,17 @@ static void test_rollback(void)
 }
 
 /* A real retried step (issue 17): every fifth step is made to fail once
- * (an unreachable force tolerance from its first relaxation on, restored
- * at VX_PHASE_RETRY) and redone with 2 sub-steps. The attached analyser
- * goes back to its state at the start of the step when told by
- * VX_PHASE_RETRY, so V~ stays the box shear exactly; with extrusions on,
- * every topology notification holds one class (the topology module
- * reports extrusions, the T1 class and divisions separately). */
-typedef struct {
-  vx_protocol *p;
-  vx_analyser *a;
-  double rho0, max_dev, tol;
-  long retries, steps;
-  int sabotaged;
-} retry_check;
-
-static vx_status retry_obs(void *ctx, const vx_network *net, vx_phase phase,
-                           const vx_observables *o)
-{
-  retry_check *c = ctx;
-  (void)net;
-  if (phase == VX_PHASE_RETRY) {
-    c->retries++;
-    return vx_protocol_set_tolerance(c->p, c->tol);
-  }
-  if (phase == VX_PHASE_STEP_END) {
-    vx_shear_decomposition d = cum(c->a);
-    double dev = fabs(d.total.xx - (o->rho - c->rho0)) + fabs(d.total.xy);
-    if (dev > c->max_dev) c->max_dev = dev;
-    c->steps++;
-    c->sabotaged = 0;
-  }
-  if (phase == VX_PHASE_RELAXED && o->substeps == 1 && o->step % 5 == 2 && !c->sabotaged) {
-    c->sabotaged = 1;
-    return vx_protocol_set_tolerance(c->p, 1e-300);
-  }
-  return VX_OK;
-}
-
+ * and redone with 2 sub-steps (proto_obs). The attached analyser goes back
+ * to its state at the start of the step when told by VX_PHASE_RETRY, so V~
+ * stays the box shear exactly; with extrusions on, every topology
+ * notification holds one class (the topology module reports extrusions,
+ * the T1 class and divisions separately). */
 static void test_protocol_retry(void)
 {
   vx_network *net = disordered(8, 8, 0.03, 91);
   vx_protocol *p;
   vx_protocol_options o;
-  retry_check c;
+  proto_check c;
   vx_observables ob;
   vx_analyser_stats st;
   vx_event_counts cnt;
@@ -1236,15 +1223,16 @@ static void test_protocol_retry(void)
   memset(&c, 0, sizeof c);
   c.p = p;
   c.tol = o.solver.force_tolerance;
-  c.a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
-  VXT_STATUS(vx_protocol_attach(p, c.a), VX_OK, "attach");
+  c.every = 5;
+  c.a[0] = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
+  VXT_STATUS(vx_protocol_attach(p, c.a[0]), VX_OK, "attach");
   vx_protocol_observables(p, &ob);
   c.rho0 = ob.rho;
-  vx_protocol_set_observer(p, retry_obs, &c);
+  vx_protocol_set_observer(p, proto_obs, &c);
   VXT_STATUS(vx_protocol_advance(p, 3.0), VX_OK, "3 tau, every fifth step retried");
-  vx_analyser_statistics(c.a, &st);
+  vx_analyser_statistics(c.a[0], &st);
   vx_protocol_counts(p, &cnt);
-  d = cum(c.a);
+  d = cum(c.a[0]);
   VXT_CHECK(c.steps == 300 && c.retries == 60 && st.rollbacks == (size_t)c.retries,
             "%ld retries, %zu analyser rollbacks", c.retries, st.rollbacks);
   VXT_CHECK(c.max_dev < TOL_EXACT, "with retries: max over %ld steps |V~ - (rho, 0)| = %.1e",
@@ -1258,7 +1246,7 @@ static void test_protocol_retry(void)
                         nrm(d.extrusion) + nrm(d.division)),
             "closure residual %.1e", nrm(d.residual));
   vx_protocol_destroy(p);
-  vx_analyser_destroy(c.a);
+  vx_analyser_destroy(c.a[0]);
   vx_network_destroy(net);
 }
 

@@ -41,8 +41,8 @@ typedef struct vx_mechanics {
   size_t struct_size; /**< sizeof(vx_mechanics), set by vx_mechanics_init(). */
   double K;           /**< Area elasticity K (unit). Default 1. Must be >= 0. */
   double A0;          /**< Preferred area A0 (unit). Default 1. Must be > 0. */
-  double Gamma;       /**< Perimeter elasticity Gamma [K A0]. Default 0.04. Must be >= 0. */
-  double Lambda0;     /**< Mean line tension Lambda0 [K A0^{3/2}]; initial tension of every bond. Default 0.12. */
+  double Gamma;       /**< Perimeter elasticity Gamma [K A0]. Default ::VX_TABLE1_GAMMA = 0.04. Must be >= 0. */
+  double Lambda0;     /**< Mean line tension Lambda0 [K A0^{3/2}]; initial tension of every bond. Default ::VX_TABLE1_LAMBDA0 = 0.12. */
   double Sigma_a;     /**< Active stress magnitude Sigma_a [K A0]. Default 0 (Table I gives 0.04 where a scene has active stress). */
   double psi;         /**< Polarity angle psi of the active stress [rad], measured from +x. Default 0. */
 } vx_mechanics;

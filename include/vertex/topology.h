@@ -78,8 +78,8 @@ typedef struct vx_topology_options {
   double l_new;             /**< Length of the bond created by a split. Default 0.02. Must be finite and > l_t1 (so that a new bond is not merged again at once); 2 l_t1 is the recommended choice. */
   double a_min;             /**< Extrusion threshold A_min: cells with a smaller area are extruded. Default 0.02. 0 disables extrusion. Must be finite and >= 0. */
   int constant_cell_number; /**< 1 (default): every extrusion is followed by a random division (paper App. A); 0: extruded cells are not replaced. */
-  double lambda0;           /**< Mean tension of a new bond. Default 0.12 (paper Table I). Must be finite. */
-  double delta_lambda;      /**< Standard deviation of the tension of a new bond. Default 0.06 (DeltaLambda/Lambda0 = 0.5). 0 gives every new bond exactly @c lambda0 and needs no random numbers. Must be finite and >= 0. */
+  double lambda0;           /**< Mean tension of a new bond. Default ::VX_TABLE1_LAMBDA0 = 0.12. Must be finite. (Not used by a protocol, which gives new bonds its own law.) */
+  double delta_lambda;      /**< Standard deviation of the tension of a new bond. Default ::VX_TABLE1_DELTA_LAMBDA = 0.06 (DeltaLambda/Lambda0 = 0.5). 0 gives every new bond exactly @c lambda0 and needs no random numbers. Must be finite and >= 0. */
 } vx_topology_options;
 
 /**
