@@ -1586,6 +1586,7 @@ static vx_status vx__pass_run(vx__pass *ps, const vx_topology_options *o, const 
   }
   return VX_OK;
 }
+
 static vx_status vx__topology_pass(vx_network *net, const vx_topology_options *opts,
                                    const vx_random *random, double time,
                                    vx_topology_class_fn on_class, void *ctx,

@@ -1064,7 +1064,8 @@ static void test_class_reports(void)
   VXT_STATUS(vx_topology_apply(ref, &o, uniform_cb, &r2, 7.0, &cref, NULL), VX_OK,
              "the same pass by vx_topology_apply");
   VXT_CHECK(identical(net, ref) && !memcmp(&cnt, &cref, sizeof cnt) &&
-                !memcmp(net->log.events, ref->log.events, net->log.n_events * sizeof *net->log.events),
+                !memcmp(net->log.events, ref->log.events,
+                        net->log.n_events * sizeof *net->log.events),
             "reported class by class or at once: bitwise the same network, log and counts");
   vx_network_destroy(net);
   vx_network_destroy(ref);

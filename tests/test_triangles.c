@@ -1239,8 +1239,9 @@ static void test_protocol_retry(void)
             c.steps, c.max_dev);
   VXT_CHECK(cnt.extrusions > 0 && st.extrusion_updates > 0 && st.division_updates > 0 &&
                 st.t1_updates > 0 && st.mixed_updates == 0,
-            "%zu extrusions: %zu extrusion, %zu T1, %zu division updates, %zu mixed", cnt.extrusions,
-            st.extrusion_updates, st.t1_updates, st.division_updates, st.mixed_updates);
+            "%zu extrusions: %zu extrusion, %zu T1, %zu division updates, %zu mixed",
+            cnt.extrusions, st.extrusion_updates, st.t1_updates, st.division_updates,
+            st.mixed_updates);
   VXT_CHECK(nrm(d.residual) <
                 1e-3 * (nrm(d.total) + nrm(d.elongation) + nrm(d.t1) + nrm(d.correlation) +
                         nrm(d.extrusion) + nrm(d.division)),

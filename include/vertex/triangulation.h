@@ -300,15 +300,18 @@ VX_API vx_status vx_analyser_feed_frame(vx_analyser *a, const vx_network *net, d
  * @brief Attach an analyser to a protocol: from then on every step feeds
  *        it (relaxations as continuous motion, topology changes as jumps
  *        classified from the event log: extrusions, divisions, and T1
- *        class for merges, T1s, reverted T1s and splits). A step that the
- *        protocol retries after a failure is detected and the analyser
- *        returns to its state at the start of the step.
+ *        class for merges, T1s, reverted T1s and splits; the protocol
+ *        reports one class per notification). When the protocol retries a
+ *        step after a failure (::VX_PHASE_RETRY) the analyser returns to
+ *        its state at the start of the step.
+ *
+ * The analyser is an observer added with vx_protocol_add_observer(), after
+ * the observers added before it; any number of analysers can be attached.
  * @param[in,out] p Protocol.
  * @param[in]     a Analyser, borrowed: it must outlive the protocol's use
  *                  of it (destroy the protocol first, or stop stepping).
  * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, the analyser is
- *         already attached to @p p or is fed with frames, too many
- *         observers attached).
+ *         already attached to @p p or is fed with frames); VX_ERR_NOMEM.
  * @since 0.1
  */
 VX_API vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a);
