@@ -5,6 +5,8 @@
 
 #include <suitesparse/cholmod.h>
 
+#include "vertex/solver.h"
+
 #include "energy.h"
 #include "precond.h"
 #include "local.h"

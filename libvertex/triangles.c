@@ -5,7 +5,7 @@
  * or over recorded frames. Conventions chosen where triangles.md leaves a
  * choice are listed in docs/triangles.md. */
 #include "network_internal.h"
-#include "protocol_internal.h"
+#include "vertex/protocol.h"
 #include "vertex/topology.h"
 #include "vertex/triangulation.h"
 
@@ -180,21 +180,6 @@ typedef struct {
   size_t cap_fan;
 } vx__geom;
 
-/* Grow *p to hold n elements of size sz (keeps contents). */
-static int vx__reserve(void **p, size_t *cap, size_t n, size_t sz)
-{
-  void *q;
-  size_t m;
-  if (n <= *cap && *p) return 1;
-  m = n < 16 ? 16 : n + n / 4;
-  q = vx__realloc_array(*p, m, sz);
-  if (!q) return 0;
-  *p = q;
-  *cap = m;
-  return 1;
-}
-
-#define VX_RESERVE(ptr, cap, n) vx__reserve((void **)&(ptr), &(cap), (n), sizeof *(ptr))
 
 static void vx__plan_free(vx__plan *p)
 {
@@ -1078,7 +1063,7 @@ static void vx__swap_geoms(vx__geom *a, vx__geom *b)
   *b = t;
 }
 
-static size_t vx__log_count(const vx_network *net) { return net->n_events; }
+static size_t vx__log_count(const vx_network *net) { return net->log.n_events; }
 
 /* Check the geometry of a built state for non-finite values. */
 static vx_status vx__geom_check(const vx__geom *g)
@@ -1403,10 +1388,10 @@ vx_status vx_triangle_shape(const double corners[6], double *area, vx_nematic *q
  * triangles after the extrusion in the T1 term, triangles.md 6.2). */
 static vx_rearrangement vx__classify(const vx_analyser *a, const vx_network *net, int *mixed)
 {
-  size_t n = net->n_events, i, i0 = a->s.log_seen <= n ? a->s.log_seen : 0;
+  size_t n = net->log.n_events, i, i0 = a->s.log_seen <= n ? a->s.log_seen : 0;
   int ext = 0, div = 0, t1 = 0;
   for (i = i0; i < n; i++) {
-    switch (net->events[i].type) {
+    switch (net->log.events[i].type) {
     case VX_EVENT_EXTRUSION: ext = 1; break;
     case VX_EVENT_DIVISION: div = 1; break;
     default: t1 = 1; break;
@@ -1503,15 +1488,20 @@ static vx_status vx__hook(void *ctx, const vx_network *net, vx_phase phase,
     a->s.time = obs->time;
     return VX_OK;
   }
+  if (phase == VX_PHASE_RETRY) {
+    /* the protocol undid the step and starts it over on its restored
+     * network: back to the state saved at the step's first notification */
+    if (a->cp_valid && obs->step == a->cp_step && a->dirty) {
+      if ((st = vx__restore(a, net)) != VX_OK) return st;
+      a->dirty = 0;
+    }
+    return VX_OK;
+  }
   if (phase != VX_PHASE_RELAXED && phase != VX_PHASE_TOPOLOGY)
     return vx__fail(VX_ERR_INVALID_ARG, "analyser observer: unknown phase %d", (int)phase);
-  /* the first notification of a step saves the state; a step that starts
-   * over (its first relaxation again, after notifications of this step)
-   * was retried by the protocol on its restored network */
+  /* the first notification of a step saves the state */
   if (!a->cp_valid || obs->step != a->cp_step) {
     if ((st = vx__checkpoint(a, obs->step)) != VX_OK) return st;
-  } else if (phase == VX_PHASE_RELAXED && obs->relaxations == 1 && a->dirty) {
-    if ((st = vx__restore(a, net)) != VX_OK) return st;
   }
   a->dirty = 1;
   if (phase == VX_PHASE_RELAXED) return vx__advance(a, net, obs->time);
@@ -1525,19 +1515,19 @@ static vx_status vx__hook(void *ctx, const vx_network *net, vx_phase phase,
   }
 }
 
+/* The analyser is an ordinary observer of the protocol (public API only). */
 vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a)
 {
-  int i;
+  vx_status st;
   if (!p || !a) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_attach: NULL argument");
-  for (i = 0; i < p->nhooks; i++)
-    if (p->hooks[i].fn == vx__hook && p->hooks[i].ctx == a)
-      return vx__fail(VX_ERR_INVALID_ARG,
-                      "vx_protocol_attach: this analyser is already attached to the protocol");
   if (a->fed == VX_FED_FRAMES)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_attach: this analyser is fed with frames (vx_analyser_feed_frame)");
-  a->cp_valid = 0;
-  return vx__protocol_add_hook(p, vx__hook, a);
+  st = vx_protocol_add_observer(p, vx__hook, a, NULL);
+  if (st == VX_ERR_INVALID_ARG)
+    return vx__fail(st, "vx_protocol_attach: %s", vx_last_error());
+  if (st == VX_OK) a->cp_valid = 0;
+  return st;
 }
 
 /* ------------------------------------------------------------------------
@@ -1670,10 +1660,10 @@ static vx_status vx__frame_lineage(vx__frame_work *f, const vx_network *net, con
     }
     n = n_lineage;
   } else {
-    f->lin = vx__malloc_array(2 * net->n_events + 1, sizeof *f->lin);
-    if (!f->lin) return vx__nomem("the lineage", net->n_events);
-    for (i = 0; i < net->n_events; i++) {
-      const vx_event *ev = &net->events[i];
+    f->lin = vx__malloc_array(2 * net->log.n_events + 1, sizeof *f->lin);
+    if (!f->lin) return vx__nomem("the lineage", net->log.n_events);
+    for (i = 0; i < net->log.n_events; i++) {
+      const vx_event *ev = &net->log.events[i];
       int k;
       if (ev->type != VX_EVENT_DIVISION) continue;
       for (k = 0; k < 2; k++) {

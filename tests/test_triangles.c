@@ -1026,10 +1026,19 @@ static void test_frames_division_extrusion(void)
 /* ---------------------------------------------------------------------- */
 /* 9. The protocol attachment                                             */
 
+/* The user observer of the protocol tests: the largest deviation of the
+ * analysers' V~ from the box shear at the end of a step; with `every` > 0
+ * it also makes the steps 2, 2 + every, ... fail once (an unreachable
+ * force tolerance from their first relaxation on, restored at
+ * VX_PHASE_RETRY) so that the protocol retries them with 2 sub-steps. */
 typedef struct {
   vx_analyser *a[2];
   double rho0, max_dev;
   long steps;
+  vx_protocol *p;
+  double tol;
+  long every, retries;
+  int sabotaged;
 } proto_check;
 
 static vx_status proto_obs(void *ctx, const vx_network *net, vx_phase phase,
@@ -1038,9 +1047,19 @@ static vx_status proto_obs(void *ctx, const vx_network *net, vx_phase phase,
   proto_check *pc = ctx;
   int k;
   (void)net;
+  if (phase == VX_PHASE_RETRY) {
+    pc->retries++;
+    return vx_protocol_set_tolerance(pc->p, pc->tol);
+  }
+  if (phase == VX_PHASE_RELAXED && pc->every && o->substeps == 1 && o->step % pc->every == 2 &&
+      !pc->sabotaged) {
+    pc->sabotaged = 1;
+    return vx_protocol_set_tolerance(pc->p, 1e-300);
+  }
   if (phase != VX_PHASE_STEP_END) return VX_OK;
   pc->steps++;
-  for (k = 0; k < 2; k++) {
+  pc->sabotaged = 0;
+  for (k = 0; k < 2 && pc->a[k]; k++) {
     vx_shear_decomposition d = cum(pc->a[k]);
     /* pure shear: the exact box shear is (rho - rho0, 0) */
     double dev = fabs(d.total.xx - (o->rho - pc->rho0)) + fabs(d.total.xy);
@@ -1123,8 +1142,8 @@ static void test_rollback(void)
   a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
   VXT_STATUS(vx_protocol_attach(p, a), VX_OK, "attach");
   VXT_STATUS(vx_protocol_attach(p, a), VX_ERR_INVALID_ARG, "attach twice");
-  fn = p->hooks[p->nhooks - 1].fn;
-  ctx = p->hooks[p->nhooks - 1].ctx;
+  fn = p->obs[p->nobs - 1].fn;
+  ctx = p->obs[p->nobs - 1].ctx;
   memset(&ob, 0, sizeof ob);
   VXT_STATUS(fn(ctx, net, VX_PHASE_START, &ob), VX_OK, "start");
   vx_network_clone(&snap, net);
@@ -1144,6 +1163,9 @@ static void test_rollback(void)
     *net = *snap;
     *snap = tmp;
   }
+  ob.relaxations = 0;
+  ob.substeps = 2;
+  VXT_STATUS(fn(ctx, net, VX_PHASE_RETRY, &ob), VX_OK, "retry");
   ob.relaxations = 1;
   vx_network_deform(net, &F2);
   VXT_STATUS(fn(ctx, net, VX_PHASE_RELAXED, &ob), VX_OK, "relaxed (attempt 2)");
@@ -1170,6 +1192,63 @@ static void test_rollback(void)
   vx_network_destroy(net);
   vx_network_destroy(snap);
   vx_network_destroy(ref);
+}
+
+/* A real retried step (issue 17): every fifth step is made to fail once
+ * and redone with 2 sub-steps (proto_obs). The attached analyser goes back
+ * to its state at the start of the step when told by VX_PHASE_RETRY, so V~
+ * stays the box shear exactly; with extrusions on, every topology
+ * notification holds one class (the topology module reports extrusions,
+ * the T1 class and divisions separately). */
+static void test_protocol_retry(void)
+{
+  vx_network *net = disordered(8, 8, 0.03, 91);
+  vx_protocol *p;
+  vx_protocol_options o;
+  proto_check c;
+  vx_observables ob;
+  vx_analyser_stats st;
+  vx_event_counts cnt;
+  vx_shear_decomposition d;
+  if (!net) return;
+  vx_protocol_options_init(&o);
+  o.seed = 17;
+  o.delta_lambda = 0.08;
+  /* frequent extrusions (docs/topology.md: a_min well below half a cell) */
+  o.topo.a_min = 0.3;
+  o.topo.l_t1 = 0.05;
+  o.topo.l_new = 0.1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
+  vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.2);
+  memset(&c, 0, sizeof c);
+  c.p = p;
+  c.tol = o.solver.force_tolerance;
+  c.every = 5;
+  c.a[0] = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
+  VXT_STATUS(vx_protocol_attach(p, c.a[0]), VX_OK, "attach");
+  vx_protocol_observables(p, &ob);
+  c.rho0 = ob.rho;
+  vx_protocol_set_observer(p, proto_obs, &c);
+  VXT_STATUS(vx_protocol_advance(p, 3.0), VX_OK, "3 tau, every fifth step retried");
+  vx_analyser_statistics(c.a[0], &st);
+  vx_protocol_counts(p, &cnt);
+  d = cum(c.a[0]);
+  VXT_CHECK(c.steps == 300 && c.retries == 60 && st.rollbacks == (size_t)c.retries,
+            "%ld retries, %zu analyser rollbacks", c.retries, st.rollbacks);
+  VXT_CHECK(c.max_dev < TOL_EXACT, "with retries: max over %ld steps |V~ - (rho, 0)| = %.1e",
+            c.steps, c.max_dev);
+  VXT_CHECK(cnt.extrusions > 0 && st.extrusion_updates > 0 && st.division_updates > 0 &&
+                st.t1_updates > 0 && st.mixed_updates == 0,
+            "%zu extrusions: %zu extrusion, %zu T1, %zu division updates, %zu mixed",
+            cnt.extrusions, st.extrusion_updates, st.t1_updates, st.division_updates,
+            st.mixed_updates);
+  VXT_CHECK(nrm(d.residual) <
+                1e-3 * (nrm(d.total) + nrm(d.elongation) + nrm(d.t1) + nrm(d.correlation) +
+                        nrm(d.extrusion) + nrm(d.division)),
+            "closure residual %.1e", nrm(d.residual));
+  vx_protocol_destroy(p);
+  vx_analyser_destroy(c.a[0]);
+  vx_network_destroy(net);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1322,6 +1401,7 @@ int main(void)
   test_frames_division_extrusion();
   test_protocol();
   test_rollback();
+  test_protocol_retry();
   test_errors();
   test_closure();
   test_cost();
