@@ -14,6 +14,8 @@ vx_sources = files(
   'protocol.c',
   'checkpoint.c',
   'triangles.c',
+  'shape.c',
+  'polygons.c',
   'overdamped.c',
 )
 

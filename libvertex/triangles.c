@@ -6,6 +6,7 @@
  * choice are listed in docs/triangles.md. */
 #include "network_internal.h"
 #include "protocol_internal.h"
+#include "shape.h"
 #include "vertex/topology.h"
 #include "vertex/triangulation.h"
 
@@ -2078,4 +2079,14 @@ vx_status vx_analyser_feed_frame(vx_analyser *a, const vx_network *net, double t
 done:
   vx__frame_free(&f);
   return st;
+}
+
+/* The single-triangle shape above, for the per-cell elongation (shape.c). */
+void vx__triangle_elongation(const double e[4], double *area, double q[2])
+{
+  vx__shape_t sh;
+  vx__shape(e, 0, &sh);
+  *area = sh.area;
+  q[0] = sh.q[0];
+  q[1] = sh.q[1];
 }

@@ -318,6 +318,219 @@ VX_API vx_status vx_network_read(vx_network **out, const char *path);
  */
 VX_API vx_status vx_network_read_buffer(vx_network **out, const char *data, size_t size);
 
+/* ------------------------------------------------------------------------ */
+/* Since 0.3: networks from polygons and from Voronoi seeds, cell shape      */
+
+/**
+ * @brief Optional extras of vx_network_create_polygons_with_options();
+ *        initialise with vx_polygon_options_init().
+ *
+ * Every array is borrowed for the duration of the call only; NULL means
+ * "not given". Per-edge arrays are aligned with @c cell_vertices: entry
+ * @c cell_start[c] + k belongs to edge k of cell c, the edge from
+ * @c cell_vertices[cell_start[c] + k] to the next vertex of the cell (the
+ * last edge closes the cycle). docs/polygons-vtk.md has the full rules.
+ * @since 0.3
+ */
+typedef struct vx_polygon_options {
+  size_t struct_size;        /**< sizeof(vx_polygon_options), set by vx_polygon_options_init(). */
+  const int *edge_shift;     /**< 2 ints per edge, (k1, k2): the edge vector is R_n - R_m + h k with R the positions as given. NULL (default): the minimum-image rule (every edge must span less than half the box along each lattice vector). Entries in [-1000000, 1000000]. */
+  const double *tension;     /**< 1 line tension per edge [K A0^{3/2}], finite; the two edges of a bond (one in each of its cells) must carry the same value. NULL (default): every bond gets vx_mechanics.Lambda0. */
+  const double *cell_K;      /**< Per-cell K (n_cells values, >= 0); NULL (default): vx_mechanics.K. */
+  const double *cell_A0;     /**< Per-cell A0 (n_cells values, > 0); NULL (default): vx_mechanics.A0. */
+  const double *cell_Gamma;  /**< Per-cell Gamma (n_cells values, >= 0); NULL (default): vx_mechanics.Gamma. */
+  double merge_tolerance;    /**< Vertices closer than merge_tolerance x sqrt(det h / n_cells) (the mean cell diameter), modulo the box, are one vertex (e.g. a boundary vertex exported once on each side of the box). Default 1e-9; 0 switches merging off; at most 1e-2. */
+} vx_polygon_options;
+
+/**
+ * @brief Fill @p opts with the defaults (nothing given: minimum-image
+ *        edges, tensions Lambda0, uniform cell mechanics).
+ * @param[out] opts Options; NULL is ignored.
+ * @since 0.3
+ */
+VX_API void vx_polygon_options_init(vx_polygon_options *opts);
+
+/**
+ * @brief Create a network from vertex positions and cells given as
+ *        counter-clockwise vertex-index lists in a periodic box.
+ *
+ * Bonds are derived from the cell edges: an edge m -> n of one cell and the
+ * edge n -> m (opposite image shift) of another are one bond. Cell indices
+ * and ids are kept as given. Vertices that coincide modulo the box (within
+ * vx_polygon_options.merge_tolerance, default 1e-9 cell diameters) are
+ * merged into the one with the smallest index; vertex indices are the
+ * input indices when nothing is merged, and the vertex id is always the
+ * input index of the vertex (vx_network_vertex_id()). Bond b is numbered
+ * in the order of first appearance as a cell edge (cell 0 edge 0, edge 1,
+ * ...) and points the way that first edge runs. Positions are wrapped into
+ * the box, keeping every edge vector.
+ *
+ * Periodicity: a vertex may be given at any periodic image, inside or
+ * outside the box (within 10^6 box lengths). An edge's image shift comes
+ * from the minimum-image rule in lattice coordinates u = h^-1 R: the edge
+ * from m to n is the vector R_n - R_m + h k with k the integer vector
+ * nearest to -(u_n - u_m), so every edge must span less than half the box
+ * along each lattice vector (edges spanning 0.4999 or more are refused as
+ * ambiguous). Give explicit shifts (vx_polygon_options.edge_shift, through
+ * vx_network_create_polygons_with_options()) for longer edges or strongly
+ * sheared boxes.
+ *
+ * Checks, in this order, each with a message naming the cell, edge or
+ * vertex and the numbers involved (docs/polygons-vtk.md lists them):
+ * arguments, box and mechanics; finite coordinates; offsets and indices;
+ * a cell with fewer than 3 vertices or a repeated vertex; an edge spanning
+ * half the box; a zero-length edge; a cell listed twice; an edge used twice
+ * in the same direction or with no partner (overlap, gap, unmatched
+ * periodic vertex); a vertex of degree < 2; a cell that wraps around the
+ * torus; a clockwise or degenerate cell; a self-intersecting cell; cells
+ * overlapping at a vertex (angles around it not summing to 2 pi);
+ * V - E + F != 0; a total cell area different from the box area det h
+ * (relative 1e-9); finally vx_network_check().
+ *
+ * @param[out] out           The new network (owned by the caller;
+ *                           vx_network_destroy()); NULL on failure.
+ * @param[in]  n_vertices    Number of vertices, 1 to INT_MAX / 2.
+ * @param[in]  xy            2 * @p n_vertices finite coordinates (x0, y0, x1, ...) [sqrt(A0)].
+ * @param[in]  n_cells       Number of cells, >= 1.
+ * @param[in]  cell_start    @p n_cells + 1 offsets into @p cell_vertices:
+ *                           cell c is cell_vertices[cell_start[c] ..
+ *                           cell_start[c+1] - 1]; cell_start[0] = 0,
+ *                           non-decreasing, total <= INT_MAX / 2.
+ * @param[in]  cell_vertices Vertex indices of every cell in counter-clockwise
+ *                           order (CCW = positive signed area; clockwise
+ *                           cells are refused, not reversed).
+ * @param[in]  box           h: xx = Lx > 0, xy = skew s, yx = 0, yy = Ly > 0, finite.
+ * @param[in]  mech          Parameters; NULL means vx_mechanics_init() defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG (a NULL pointer, a count out of range,
+ *         a bad box or mechanics, a non-finite coordinate, a bad offset,
+ *         an index out of range, an empty or 2-vertex cell, a repeated
+ *         vertex in a cell, an ambiguous edge); VX_ERR_TOPOLOGY (the cells
+ *         do not form a tiling of the torus: the message says how);
+ *         VX_ERR_NOMEM. On failure nothing is allocated and nothing the
+ *         caller passed is changed.
+ * @since 0.3
+ */
+VX_API vx_status vx_network_create_polygons(vx_network **out, size_t n_vertices,
+                                            const double *xy, size_t n_cells,
+                                            const size_t *cell_start,
+                                            const size_t *cell_vertices,
+                                            const vx_tensor *box, const vx_mechanics *mech);
+
+/**
+ * @brief vx_network_create_polygons() with explicit edge image shifts,
+ *        per-bond tensions and per-cell mechanics.
+ * @param[out] out           As vx_network_create_polygons().
+ * @param[in]  n_vertices    As vx_network_create_polygons().
+ * @param[in]  xy            As vx_network_create_polygons().
+ * @param[in]  n_cells       As vx_network_create_polygons().
+ * @param[in]  cell_start    As vx_network_create_polygons().
+ * @param[in]  cell_vertices As vx_network_create_polygons().
+ * @param[in]  box           As vx_network_create_polygons().
+ * @param[in]  mech          As vx_network_create_polygons().
+ * @param[in]  opts          Extras (see vx_polygon_options); NULL means
+ *                           vx_polygon_options_init() defaults.
+ * @return As vx_network_create_polygons(), plus VX_ERR_INVALID_ARG for a
+ *         bad @c struct_size, a shift out of range, a non-finite or
+ *         mismatched tension, or a bad per-cell K, A0 or Gamma;
+ *         VX_ERR_TOPOLOGY when explicit shifts make a cell not close.
+ * @since 0.3
+ */
+VX_API vx_status vx_network_create_polygons_with_options(
+    vx_network **out, size_t n_vertices, const double *xy, size_t n_cells,
+    const size_t *cell_start, const size_t *cell_vertices, const vx_tensor *box,
+    const vx_mechanics *mech, const vx_polygon_options *opts);
+
+/**
+ * @brief Create a disordered network: the periodic Voronoi tessellation of
+ *        @p n_cells uniformly random seeds, optionally Lloyd-relaxed.
+ *
+ * The box is rectangular (no skew) with area n_cells * A0 and Lx / Ly =
+ * @p aspect. The seeds are drawn from GSL's mt19937 seeded with @p seed
+ * (owned by the call: no global state); each of @p lloyd_steps Lloyd steps
+ * moves every seed to the area-weighted centroid of its Voronoi cell. The
+ * Delaunay triangulation comes from Qhull's reentrant library (qhull_r) on
+ * the seeds and their periodic images within a margin of the box; every
+ * triangle used is certified periodic-Delaunay (its circumcircle lies inside
+ * the replicated region; otherwise the margin is doubled). The network is
+ * then built by vx_network_create_polygons_with_options() with exact image
+ * shifts: vertex m is the Voronoi vertex of Delaunay triangle m, cell c the
+ * Voronoi cell of seed c. Vertices are 3-fold. The network is not force
+ * balanced: relax it with vx_solver_relax(). The same seed, size and build
+ * give a bitwise identical network. Qhull prints nothing (its messages are
+ * captured and quoted in vx_last_error()).
+ *
+ * @param[out] out         The new network (owned by the caller); NULL on failure.
+ * @param[in]  n_cells     Number of cells, 4 to 10^7.
+ * @param[in]  aspect      Lx / Ly, finite, in [0.01, 100].
+ * @param[in]  seed        Seed of the generator (0 is GSL's default seed 4357).
+ * @param[in]  lloyd_steps Lloyd steps, 0 to 10000.
+ * @param[in]  mech        Parameters (A0 sets the box area); NULL means defaults.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p out, a count or aspect out of
+ *         range, bad mechanics); VX_ERR_NUMERIC (Qhull failed, or the
+ *         tessellation is degenerate, e.g. cocircular seeds; the message
+ *         says which); VX_ERR_NOMEM.
+ * @since 0.3
+ */
+VX_API vx_status vx_network_create_voronoi(vx_network **out, size_t n_cells, double aspect,
+                                           unsigned long seed, int lloyd_steps,
+                                           const vx_mechanics *mech);
+
+/**
+ * @brief Shape index P / sqrt(A) of cell @p c (3.722 for a regular hexagon).
+ * @return The shape index (dimensionless); NaN if @p c is out of range or
+ *         the area is not positive.
+ * @since 0.3
+ */
+VX_API double vx_network_cell_shape_index(const vx_network *net, size_t c);
+
+/**
+ * @brief Area-weighted centroid of cell @p c (docs/triangles.md), in the
+ *        unwrapped copy of vx_network_cell_polygon() (it may lie outside
+ *        the box).
+ * @param[in]  net Network.
+ * @param[in]  c   Cell index.
+ * @param[out] xy  The centroid (x, y) [sqrt(A0)].
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, index out of range);
+ *         VX_ERR_NUMERIC (the cell area is not positive).
+ * @since 0.3
+ */
+VX_API vx_status vx_network_cell_centroid(const vx_network *net, size_t c, double xy[2]);
+
+/**
+ * @brief Elongation Q of cell @p c: the area-weighted mean of the
+ *        elongations q~ of its subcellular triangles (centroid, v_k,
+ *        v_k+1), the triangle method's cell elongation (Merkel et al. 2017;
+ *        docs/triangles.md, triangles.md 2.3). The area-weighted mean of Q
+ *        over all cells is the subcellular analyser's mean elongation.
+ *        |Q| = sqrt(Q_xx^2 + Q_xy^2) and the axis angle
+ *        atan2(Q_xy, Q_xx) / 2 [rad] follow (physics.md 6).
+ * @param[in]  net Network.
+ * @param[in]  c   Cell index.
+ * @param[out] q   Q (dimensionless; 0 for a regular polygon).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, index out of range);
+ *         VX_ERR_NUMERIC (the cell area is not positive).
+ * @since 0.3
+ */
+VX_API vx_status vx_network_cell_elongation(const vx_network *net, size_t c, vx_nematic *q);
+
+/**
+ * @brief Network means of the cell shapes (the values vx_observables
+ *        carries): mean area sum A / N, mean perimeter, unweighted mean
+ *        shape index, and the area-weighted mean cell elongation
+ *        sum A_c Q_c / sum A_c. Any output pointer may be NULL.
+ * @param[in]  net              Network.
+ * @param[out] mean_area        Mean cell area [A0].
+ * @param[out] mean_perimeter   Mean cell perimeter [sqrt(A0)].
+ * @param[out] mean_shape_index Mean of P / sqrt(A).
+ * @param[out] mean_elongation  Area-weighted mean cell elongation.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p net); VX_ERR_NUMERIC (a cell
+ *         area is not positive: outputs are NaN).
+ * @since 0.3
+ */
+VX_API vx_status vx_network_mean_shape(const vx_network *net, double *mean_area,
+                                       double *mean_perimeter, double *mean_shape_index,
+                                       vx_nematic *mean_elongation);
+
 #ifdef __cplusplus
 }
 #endif
