@@ -26,6 +26,16 @@ if not cholmod_dep.found()
   cholmod_dep = cholmod_lib
 endif
 
+# Qhull (reentrant library, qhull_r) for the Voronoi constructor; Debian:
+# libqhull-dev ships qhull_r.pc, other systems may only have the library.
+qhull_dep = dependency('qhull_r', required: false)
+if not qhull_dep.found()
+  qhull_dep = cc.find_library('qhull_r', required: false)
+endif
+if not qhull_dep.found() or not cc.has_header('libqhull_r/libqhull_r.h', dependencies: qhull_dep)
+  error('Qhull (reentrant) not found: need libqhull_r and libqhull_r/libqhull_r.h (Debian: libqhull-dev)')
+endif
+
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language: 'c')
 
 inc = include_directories('include')

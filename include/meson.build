@@ -8,6 +8,7 @@ vx_public_headers = files(
   'vertex/topology.h',
   'vertex/protocol.h',
   'vertex/triangulation.h',
+  'vertex/vtk.h',
 )
 install_headers('vertex.h')
 install_headers(vx_public_headers, subdir: 'vertex')

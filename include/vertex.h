@@ -13,5 +13,6 @@
 #include "vertex/topology.h"
 #include "vertex/protocol.h"
 #include "vertex/triangulation.h"
+#include "vertex/vtk.h"
 
 #endif

@@ -16,6 +16,8 @@ vx_sources = files(
   'triangles.c',
   'shape.c',
   'polygons.c',
+  'voronoi.c',
+  'vtk.c',
   'overdamped.c',
 )
 
@@ -32,7 +34,7 @@ libvertex = library('vertex', vx_sources,
   gnu_symbol_visibility: 'hidden',
   link_args: ['-Wl,--version-script=' + vx_version_script],
   link_depends: vx_version_script,
-  dependencies: [gsl_dep, cholmod_dep, m_dep],
+  dependencies: [gsl_dep, cholmod_dep, qhull_dep, m_dep],
   version: meson.project_version(),
   soversion: vx_soversion,
   install: true)
@@ -45,8 +47,8 @@ meson.override_dependency('vertex', vertex_dep)
 libvertex_internal = static_library('vertex_internal', vx_sources,
   include_directories: inc,
   c_args: vx_c_args,
-  dependencies: [gsl_dep, cholmod_dep, m_dep],
+  dependencies: [gsl_dep, cholmod_dep, qhull_dep, m_dep],
   install: false)
 vertex_internal_dep = declare_dependency(link_with: libvertex_internal,
   include_directories: [inc, include_directories('.')],
-  dependencies: [gsl_dep, cholmod_dep, m_dep])
+  dependencies: [gsl_dep, cholmod_dep, qhull_dep, m_dep])
