@@ -493,7 +493,7 @@ static vx_status vx__poly_edge_fail(const vx__poly *p, size_t e, const char *wha
 static vx_status vx__poly_pair(vx__poly *p)
 {
   vx__edge_rec *r = vx__malloc_array(p->ne, sizeof *r);
-  size_t e, i;
+  size_t e, i, j, gap = SIZE_MAX, over = SIZE_MAX, over2 = 0;
   vx_status st = VX_OK;
   if (!r) return vx__fail(VX_ERR_NOMEM, "out of memory pairing %zu edges", p->ne);
   for (e = 0; e < p->ne; e++) {
@@ -508,36 +508,36 @@ static vx_status vx__poly_pair(vx__poly *p)
   }
   qsort(r, p->ne, sizeof *r, vx__cmp_edge);
   p->nb = 0;
-  for (i = 0; i < p->ne; i += 2) {
-    int same = i + 1 < p->ne && r[i + 1].a == r[i].a && r[i + 1].b == r[i].b &&
-               r[i + 1].kx == r[i].kx && r[i + 1].ky == r[i].ky;
-    if (!same) {
-      st = vx__poly_edge_fail(p, r[i].e,
-                              "has no partner: no other cell runs along it the other way (a gap "
-                              "or hole in the tiling, or a vertex on a periodic boundary given "
-                              "twice at positions that do not match)");
-      break;
+  /* groups of equal (a, b, k): a bond is a group of two, one each way; an
+   * overlap (two the same way, or three or more) is reported before a gap
+   * (a group of one), being the more specific diagnosis */
+  for (i = 0; i < p->ne; i = j) {
+    for (j = i + 1; j < p->ne && r[j].a == r[i].a && r[j].b == r[i].b && r[j].kx == r[i].kx &&
+                    r[j].ky == r[i].ky;
+         j++) {}
+    if (j - i == 2 && r[i].dir != r[i + 1].dir) {
+      p->partner[r[i].e] = r[i + 1].e;
+      p->partner[r[i + 1].e] = r[i].e;
+      p->nb++;
+    } else if (j - i == 1) {
+      if (gap == SIZE_MAX || r[i].e < gap) gap = r[i].e;
+    } else if (over == SIZE_MAX || r[i].e < over) {
+      over = r[i].e;
+      over2 = r[i + 1].e;
     }
-    if (r[i + 1].dir == r[i].dir) {
-      char what[256];
-      size_t e2 = r[i + 1].e;
-      snprintf(what, sizeof what, "is also cell %zu edge %zu, in the same direction: the two cells overlap",
-               p->cell[e2], vx__poly_pos(p, e2));
-      st = vx__poly_edge_fail(p, r[i].e, what);
-      break;
-    }
-    if (i + 2 < p->ne && r[i + 2].a == r[i].a && r[i + 2].b == r[i].b && r[i + 2].kx == r[i].kx &&
-        r[i + 2].ky == r[i].ky) {
-      char what[256];
-      size_t e2 = r[i + 2].e;
-      snprintf(what, sizeof what, "is shared by three or more cells (also cell %zu edge %zu): cells overlap",
-               p->cell[e2], vx__poly_pos(p, e2));
-      st = vx__poly_edge_fail(p, r[i].e, what);
-      break;
-    }
-    p->partner[r[i].e] = r[i + 1].e;
-    p->partner[r[i + 1].e] = r[i].e;
-    p->nb++;
+  }
+  if (over != SIZE_MAX) {
+    char what[256];
+    snprintf(what, sizeof what,
+             "is also cell %zu edge %zu (the same vertices, in the same direction or a third "
+             "time): the two cells overlap",
+             p->cell[over2], vx__poly_pos(p, over2));
+    st = vx__poly_edge_fail(p, over, what);
+  } else if (gap != SIZE_MAX) {
+    st = vx__poly_edge_fail(p, gap,
+                            "has no partner: no other cell runs along it the other way (a gap or "
+                            "hole in the tiling, or a vertex on a periodic boundary given twice "
+                            "at positions that do not match)");
   }
   vx__free(r);
   return st;

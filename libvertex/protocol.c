@@ -2,6 +2,7 @@
  * App. A): OU tensions, box protocol, force balance, topology changes,
  * observers, checkpoints. */
 #include "protocol_internal.h"
+#include "shape.h"
 #include "overdamped.h"
 
 #include <gsl/gsl_randist.h>
@@ -244,6 +245,7 @@ static void vx__fill_obs(const vx_protocol *p, vx_observables *o)
   o->solver = p->last_stats;
   o->substeps = p->last_substeps;
   o->relaxations = p->last_relaxations;
+  vx__shape_observables(p->net, o); /* since 0.3: shape.c */
 }
 
 vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)

@@ -2,6 +2,7 @@
  * area-weighted centroid and the cell elongation of the triangle method
  * (shared/design/triangles.md 2.1 and 2.3; docs/polygons-vtk.md). */
 #include "shape.h"
+#include "vertex/protocol.h"
 
 #include <math.h>
 
@@ -146,4 +147,12 @@ vx_status vx_network_mean_shape(const vx_network *net, double *mean_area, double
     return vx__fail(VX_ERR_NUMERIC, "vx_network_mean_shape: a cell has a non-positive area "
                                     "(or the network has no cell)");
   return VX_OK;
+}
+
+void vx__shape_observables(const vx_network *net, vx_observables *o)
+{
+  double q[2];
+  vx__mean_shape(net, &o->mean_area, &o->mean_perimeter, &o->mean_shape_index, q);
+  o->mean_cell_elongation.xx = q[0];
+  o->mean_cell_elongation.xy = q[1];
 }

@@ -29,4 +29,9 @@ int vx__cell_shape_of(const vx_network *net, size_t c, vx__cell_shape *out);
 int vx__mean_shape(const vx_network *net, double *area, double *perimeter,
                    double *shape_index, double q[2]);
 
+/* The shape means of vx_observables (called at the end of the protocol's
+ * vx__fill_obs). */
+struct vx_observables;
+void vx__shape_observables(const vx_network *net, struct vx_observables *o);
+
 #endif

@@ -25,6 +25,8 @@ vx_unit_tests = {
   # reliability (issue 9, docs/reliability.md)
   'numeric': [['test_numeric.c'], [vx_test_dep_internal], 120],
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
+  # issue 20: polygons, Voronoi, shapes (docs/polygons-vtk.md)
+  'polygons': [['test_polygons.c'], [vx_test_dep], 300],
 }
 
 # tests/data: stored inputs of regression tests (tests/data/README.md)

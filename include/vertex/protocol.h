@@ -87,6 +87,11 @@ typedef struct vx_observables {
   vx_relax_stats solver;   /**< Statistics of the last force balance. */
   int substeps;         /**< Sub-steps the last step needed (1 = none). */
   int relaxations;      /**< Force balances in the last step (1 + topology rounds). */
+  /* since 0.3 (vx_network_mean_shape()) */
+  double mean_area;        /**< Mean cell area sum A / N = det h / N [A0]. @since 0.3 */
+  double mean_perimeter;   /**< Mean cell perimeter [sqrt(A0)]. @since 0.3 */
+  double mean_shape_index; /**< Mean over cells of the shape index P / sqrt(A) (unweighted). @since 0.3 */
+  vx_nematic mean_cell_elongation; /**< Area-weighted mean of the cell elongations vx_network_cell_elongation(): the subcellular triangulation's mean elongation Q. @since 0.3 */
 } vx_observables;
 
 /**
