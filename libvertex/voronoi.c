@@ -18,6 +18,12 @@
 #define VX_VORONOI_MIN_ASPECT 0.01
 #define VX_VORONOI_MAX_ASPECT 100.0
 #define VX_VORONOI_MAX_LLOYD 10000
+/* In a box only a few cells wide a Voronoi cell can touch its own periodic
+ * image (the same vertex twice in one cell, which the network does not
+ * allow): the seeds are then drawn again, from the same generator, up to
+ * this many times. Measured: 30% of 4-cell square boxes, none of 500 with
+ * 8 to 40 cells; boxes 3 cells wide about 10%. */
+#define VX_VORONOI_MAX_DRAWS 20
 /* First margin of periodic images around the box, in mean cell diameters
  * sqrt(A0): a Delaunay triangle of a seed in the box has its circumcircle
  * within two circumradii of the seed, and the largest empty circle among
@@ -430,6 +436,17 @@ static void vx__lloyd(vx__voronoi *v)
   }
 }
 
+/* Does some cell see one Voronoi vertex twice (itself across the box)? */
+static int vx__self_touching(const vx__voronoi *v)
+{
+  size_t c, a, b;
+  for (c = 0; c < v->n; c++)
+    for (a = v->start[c]; a < v->start[c + 1]; a++)
+      for (b = a + 1; b < v->start[c + 1]; b++)
+        if (v->star[a].t == v->star[b].t) return 1;
+  return 0;
+}
+
 /* The network of the current tessellation, through the polygon
  * constructor with exact image shifts (edge t1 -> t2 of cell c: k = offset
  * of t2 - offset of t1). */
@@ -481,7 +498,7 @@ vx_status vx_network_create_voronoi(vx_network **out, size_t n_cells, double asp
   gsl_rng *rng;
   vx_status st;
   size_t i;
-  int step;
+  int step, draw;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_create_voronoi: out is NULL");
   *out = NULL;
   if (mech) m = *mech;
@@ -509,17 +526,26 @@ vx_status vx_network_create_voronoi(vx_network **out, size_t n_cells, double asp
     return vx__fail(VX_ERR_NOMEM, "out of memory drawing %zu Voronoi seeds", n_cells);
   }
   gsl_rng_set(rng, seed);
-  for (i = 0; i < n_cells; i++) {
-    v.seed[2 * i] = v.lx * gsl_rng_uniform(rng);
-    v.seed[2 * i + 1] = v.ly * gsl_rng_uniform(rng);
+  for (draw = 0; draw < VX_VORONOI_MAX_DRAWS; draw++) {
+    for (i = 0; i < n_cells; i++) {
+      v.seed[2 * i] = v.lx * gsl_rng_uniform(rng);
+      v.seed[2 * i + 1] = v.ly * gsl_rng_uniform(rng);
+    }
+    st = vx__tessellate(&v);
+    for (step = 0; step < lloyd_steps && st == VX_OK; step++) {
+      vx__lloyd(&v);
+      st = vx__tessellate(&v);
+    }
+    if (st != VX_OK || !vx__self_touching(&v)) break;
   }
   gsl_rng_free(rng);
-  st = vx__tessellate(&v);
-  for (step = 0; step < lloyd_steps && st == VX_OK; step++) {
-    vx__lloyd(&v);
-    st = vx__tessellate(&v);
-  }
-  if (st == VX_OK) st = vx__voronoi_network(&v, &m, out);
+  if (st == VX_OK && draw == VX_VORONOI_MAX_DRAWS)
+    st = vx__fail(VX_ERR_NUMERIC,
+                  "in %d draws of %zu seeds some Voronoi cell touched its own periodic image: "
+                  "the box %g x %g is too narrow (make it at least ~4 cells wide)",
+                  VX_VORONOI_MAX_DRAWS, n_cells, v.lx, v.ly);
+  else if (st == VX_OK)
+    st = vx__voronoi_network(&v, &m, out);
   vx__voronoi_clear(&v);
   vx__free(v.seed);
   return st;

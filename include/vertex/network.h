@@ -455,9 +455,15 @@ VX_API vx_status vx_network_create_polygons_with_options(
  * then built by vx_network_create_polygons_with_options() with exact image
  * shifts: vertex m is the Voronoi vertex of Delaunay triangle m, cell c the
  * Voronoi cell of seed c. Vertices are 3-fold. The network is not force
- * balanced: relax it with vx_solver_relax(). The same seed, size and build
- * give a bitwise identical network. Qhull prints nothing (its messages are
- * captured and quoted in vx_last_error()).
+ * balanced: relax it with vx_solver_relax() (a raw Poisson-Voronoi start,
+ * @p lloyd_steps = 0, has bonds that collapse: force balance then needs T1
+ * transitions; ~20-30 Lloyd steps avoid that, docs/polygons-vtk.md). The
+ * same seed, arguments and build give a bitwise identical network. In a
+ * box only a few cells wide a cell can touch its own periodic image, which
+ * a network cannot represent: the seeds are then drawn again from the same
+ * generator (deterministically), up to 20 times; a box less than ~2 cells
+ * wide fails. Qhull prints nothing (its messages are captured and quoted
+ * in vx_last_error()).
  *
  * @param[out] out         The new network (owned by the caller); NULL on failure.
  * @param[in]  n_cells     Number of cells, 4 to 10^7.
@@ -466,9 +472,9 @@ VX_API vx_status vx_network_create_polygons_with_options(
  * @param[in]  lloyd_steps Lloyd steps, 0 to 10000.
  * @param[in]  mech        Parameters (A0 sets the box area); NULL means defaults.
  * @return VX_OK; VX_ERR_INVALID_ARG (NULL @p out, a count or aspect out of
- *         range, bad mechanics); VX_ERR_NUMERIC (Qhull failed, or the
- *         tessellation is degenerate, e.g. cocircular seeds; the message
- *         says which); VX_ERR_NOMEM.
+ *         range, bad mechanics); VX_ERR_NUMERIC (Qhull failed, the box is
+ *         too narrow, or the tessellation is degenerate, e.g. cocircular
+ *         seeds; the message says which); VX_ERR_NOMEM.
  * @since 0.3
  */
 VX_API vx_status vx_network_create_voronoi(vx_network **out, size_t n_cells, double aspect,
