@@ -38,6 +38,21 @@ foreach name, spec : vx_unit_tests
     workdir: meson.current_build_dir())
 endforeach
 
+# VTK output read back by VTK's own reader (issue 20; Debian: python3-vtk9),
+# with Debian's /usr/bin/python3 (the python3 on PATH may be another one,
+# without the Debian modules); tests/vtk_export.c writes the files.
+vx_vtk_export = executable('vtk_export', 'vtk_export.c', dependencies: [vx_test_dep, m_dep])
+vx_debian_python = find_program('/usr/bin/python3', required: false)
+if vx_debian_python.found()
+  test('vtk', vx_debian_python,
+    args: [files('test_vtk.py'), vx_vtk_export, meson.current_build_dir()],
+    suite: 'unit', timeout: 300)
+else
+  test('vtk', find_program('bash'),
+    args: ['-c', 'echo "SKIP: /usr/bin/python3 not found (Debian: python3, python3-vtk9)"; exit 77'],
+    suite: 'unit')
+endif
+
 # Failure injection (docs/reliability.md): only in -Dfault_injection=true
 # builds; the ASan run of scripts/test.sh is one. The test replaces
 # SuiteSparse_config's allocator to inject CHOLMOD failures too.
