@@ -6,8 +6,10 @@
  * observers), solver work per step (Newton iterations, factorizations,
  * analyses, PCG iterations) and the event counts.
  *
- * Usage: bench_protocol [--n 30] [--tau 100] [--shear 0] [--seed 1]
- *                       [--no-lagged] */
+ * Usage: bench_protocol [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear 0]
+ *                       [--seed 1] [--no-lagged]
+ * --in runs any network file (vx_network_read(); e.g. one written by
+ * examples/convert --network) instead of N x N hexagons. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,6 +58,8 @@ int main(int argc, char **argv)
   int frozen = 0;
   double tau = 100, shear = 0, t0, wall, tt, tb, ts, tp, to;
   unsigned long seed = 1;
+  const char *in = NULL;
+  char size[64];
   vx_network *net;
   vx_protocol *p;
   vx_protocol_options o;
@@ -73,16 +77,21 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--tol") && i + 1 < argc) tol = atof(argv[++i]);
     else if (!strcmp(argv[i], "--noise") && i + 1 < argc) noise = atof(argv[++i]);
     else if (!strcmp(argv[i], "--frozen")) frozen = 1;
+    else if (!strcmp(argv[i], "--in") && i + 1 < argc) in = argv[++i];
     else {
-      printf("usage: %s [--n 30] [--tau 100] [--shear v0] [--seed S] [--no-lagged] "
-             "[--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] [--frozen]\n", argv[0]);
+      printf("usage: %s [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear v0] [--seed S] "
+             "[--no-lagged] [--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] "
+             "[--frozen]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
-  if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) {
+  /* --in: any network file (vx_network_write(), examples/convert --network) */
+  if ((in ? vx_network_read(&net, in) : vx_network_create_hexagonal(&net, n, n, NULL)) != VX_OK) {
     fprintf(stderr, "%s\n", vx_last_error());
     return 1;
   }
+  if (in) snprintf(size, sizeof size, "%zu cells from %.40s", vx_network_cell_count(net), in);
+  else snprintf(size, sizeof size, "%dx%d", n, n);
   vx_protocol_options_init(&o);
   o.seed = seed;
   o.solver.lagged_factor = lagged;
@@ -98,9 +107,9 @@ int main(int argc, char **argv)
   if (shear > 0) vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, shear);
   memset(&tot, 0, sizeof tot);
   vx_protocol_set_observer(p, count, &tot);
-  printf("# libvertex %s bench_protocol: %dx%d, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
+  printf("# libvertex %s bench_protocol: %s, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
          "seed %lu, lagged factor %d, ordering %s%s, tolerance %g\n",
-         vx_version(), n, n, noise, frozen ? " (topology frozen)" : "", o.dt, tau, shear, seed,
+         vx_version(), size, noise, frozen ? " (topology frozen)" : "", o.dt, tau, shear, seed,
          lagged,
          ordering == VX_ORDERING_METIS ? "METIS" : "AMD", reuse ? " (reused)" : "",
          o.solver.force_tolerance);

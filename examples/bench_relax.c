@@ -4,8 +4,12 @@
  * assembly / numeric factorization / solve, the wall time of Newton, FIRE,
  * FIRE 2.0, BFGS and CG to max force < tol as ratios measured in this run,
  * and the cost of the symbolic analysis with AMD, METIS and a reused
- * ordering after a T1. Usage: bench_relax [--sizes 30,100] [--tol 1e-10] [--seed S]
- *                  [--noise 0.03] [--repeat R] [--protocol T [--perturb move|ou] [--warm]]
+ * ordering after a T1. Usage: bench_relax [--sizes 30,100 | --in NETWORK_FILE] [--tol 1e-10]
+ *                  [--seed S] [--noise 0.03] [--repeat R] [--protocol T [--perturb move|ou]
+ *                  [--warm]]
+ * --in benchmarks any network file (vx_network_read(); e.g. written by
+ * examples/convert --network) instead of N x N hexagons: its tensions are
+ * drawn as for the hexagons unless --protocol prepares it.
  *
  * The tensions are i.i.d. N(0.12, noise^2); noise 0.03 (DeltaLambda/Lambda0
  * = 0.25) because at 0.06 some bonds of a large network collapse to zero
@@ -52,14 +56,24 @@ static double normal01(void)
   return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01());
 }
 
-static vx_network *make(int n, double noise, unsigned long long seed)
+/* --in FILE: the network to benchmark instead of n x n hexagons. */
+static const char *in_file;
+
+static vx_network *start(int n)
 {
   vx_network *net;
-  size_t b;
-  if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) {
+  if ((in_file ? vx_network_read(&net, in_file) : vx_network_create_hexagonal(&net, n, n, NULL)) !=
+      VX_OK) {
     fprintf(stderr, "create: %s\n", vx_last_error());
     exit(1);
   }
+  return net;
+}
+
+static vx_network *make(int n, double noise, unsigned long long seed)
+{
+  vx_network *net = start(n);
+  size_t b;
   rng_state = seed;
   for (b = 0; b < vx_network_bond_count(net); b++)
     vx_network_set_tension(net, b, 0.12 + noise * normal01());
@@ -76,7 +90,7 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
   vx_protocol *p;
   vx_protocol_options o;
   int k;
-  if (vx_network_create_hexagonal(&net, n, n, NULL) != VX_OK) exit(1);
+  net = start(n);
   for (k = 0; k < 2; k++) {
     vx_protocol_options_init(&o);
     o.seed = (unsigned long)seed + (unsigned long)k;
@@ -203,13 +217,14 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--protocol") && i + 1 < argc) ptau = atof(argv[++i]);
     else if (!strcmp(argv[i], "--warm")) warm = 1;
+    else if (!strcmp(argv[i], "--in") && i + 1 < argc) in_file = argv[++i];
     else if (!strcmp(argv[i], "--perturb") && i + 1 < argc && !strcmp(argv[i + 1], "ou"))
       ou = 1, i++;
     else if (!strcmp(argv[i], "--perturb") && i + 1 < argc && !strcmp(argv[i + 1], "move"))
       ou = 0, i++;
     else {
-      printf("usage: %s [--sizes 30,100] [--tol 1e-10] [--noise 0.03] [--seed S] [--repeat R] "
-             "[--protocol TAU [--perturb move|ou] [--warm]]\n",
+      printf("usage: %s [--sizes 30,100 | --in NETWORK_FILE] [--tol 1e-10] [--noise 0.03] "
+             "[--seed S] [--repeat R] [--protocol TAU [--perturb move|ou] [--warm]]\n",
              argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
@@ -223,6 +238,7 @@ int main(int argc, char **argv)
   else
     printf("# libvertex %s bench_relax: tol %g, tension noise %g, seed %llu\n", vx_version(), tol,
            noise, seed);
+  if (in_file) nsizes = 1; /* the file's network, once */
   for (k = 0; k < nsizes; k++) {
     int n = sizes[k];
     vx_network *bal = ptau >= 0 ? prepared(n, ptau, noise, seed) : NULL;
@@ -235,8 +251,11 @@ int main(int argc, char **argv)
                                       VX_METHOD_BFGS, VX_METHOD_CG};
     int ok[5], j, rep;
     size_t b;
-    printf("\n## %dx%d network: %zu cells, %zu vertices (%zu dofs), start max force %.3g\n", n,
-           n, vx_network_cell_count(net), vx_network_vertex_count(net),
+    char label[64];
+    if (in_file) snprintf(label, sizeof label, "%.50s", in_file);
+    else snprintf(label, sizeof label, "%dx%d", n, n);
+    printf("\n## %s network: %zu cells, %zu vertices (%zu dofs), start max force %.3g\n", label,
+           vx_network_cell_count(net), vx_network_vertex_count(net),
            2 * vx_network_vertex_count(net), vx_network_max_force(net));
     /* Newton: best of `repeat` runs for the per-iteration split */
     memset(&best, 0, sizeof best);

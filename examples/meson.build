@@ -3,9 +3,12 @@ vx_examples = {
   'bench_relax': ['bench_relax.c'],
   't1_thresholds': ['t1_thresholds.c'],
   'bench_protocol': ['bench_protocol.c'],
+  'convert': ['convert.c'],
 }
+vx_example_exes = {}
 foreach name, srcs : vx_examples
-  executable(name, srcs, dependencies: [vertex_dep, m_dep], install: false)
+  vx_example_exes += {name: executable(name, srcs, dependencies: [vertex_dep, m_dep],
+    install: false)}
 endforeach
 
 # The figure programs (one per figure protocol, shared/design/figures.md)

@@ -42,7 +42,12 @@
  * (all threads), which a loaded machine disturbs much less; the targets
  * are evaluated on both.
  *
- * Usage: speed [--scale smoke|quick|paper] [--out DIR] [--seed S] */
+ * Usage: speed [--scale smoke|quick|paper] [--out DIR] [--seed S] [--in NETWORK_FILE]
+ *
+ * --in FILE: parts 1 (force balance), 3 (scaling) and the protocol runs of
+ * part 4 (features) start from the network in FILE (vx_network_read(); e.g. written by
+ * examples/convert --network) instead of N x N hexagons, at one size
+ * (so no scaling exponent is fitted); part 2 keeps the fig3 geometry. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -67,6 +72,14 @@ static double cpu_now(void)
   struct timespec ts;
   if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return NAN;
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* --in FILE: the start network of parts 1, 3 and 4 (NULL: hexagons). */
+static const char *speed_in;
+
+static vx_status start_network(vx_network **net, int nx, int ny)
+{
+  return speed_in ? vx_network_read(net, speed_in) : vx_network_create_hexagonal(net, nx, ny, NULL);
 }
 
 static int fail(const char *what)
@@ -100,8 +113,8 @@ static vx_network *noisy(int nx, int ny, double noise, unsigned long long seed)
   vx_network *net;
   rng_t r = {seed};
   size_t b;
-  if (vx_network_create_hexagonal(&net, nx, ny, NULL) != VX_OK) {
-    fail("vx_network_create_hexagonal");
+  if (start_network(&net, nx, ny) != VX_OK) {
+    fail(speed_in ? speed_in : "vx_network_create_hexagonal");
     return NULL;
   }
   for (b = 0; b < vx_network_bond_count(net); b++)
@@ -161,7 +174,7 @@ static vx_protocol *stationary_protocol(int n, unsigned long seed, const vx_prot
 {
   vx_protocol *p;
   vx_protocol_options fast;
-  if (vx_network_create_hexagonal(net, n, n, NULL) != VX_OK) return fail("create"), NULL;
+  if (start_network(net, n, n) != VX_OK) return fail("create"), NULL;
   vx_protocol_options_init(&fast);
   fast.tau = 0.25;
   fast.dt = 0.025;
@@ -735,6 +748,7 @@ static int run_scaling(const fig_args *a, const scaling_scale *sc, double *expon
     sc_ += lc[k];
     sxc += lx[k] * lc[k];
   }
+  if (sc->nsizes < 2) return fig_tsv_close(t); /* --in: one size, nothing to fit */
   *exponent = (sc->nsizes * sxy - sx * sy) / (sc->nsizes * sxx - sx * sx);
   expo_cpu = (sc->nsizes * sxc - sx * sc_) / (sc->nsizes * sxx - sx * sx);
   fig_tsv_param(t, "fit",
@@ -876,12 +890,22 @@ int main(int argc, char **argv)
   fig_option opts[] = {{"parts", "bit mask of the parts to run: 1 force balance, 2 protocol, 4 "
                                  "scaling, 8 features (default 15: all)",
                         &parts}};
-  int pm;
+  int pm, ac = 0;
+  char **av = malloc(((size_t)argc + 1) * sizeof *av);
 
-  rc = fig_parse(&a, argc, argv, "speed",
+  /* --in FILE is taken out before the common parser (numeric options only) */
+  if (!av) return 1;
+  for (k = 0; k < argc; k++) {
+    if (k > 0 && !strcmp(argv[k], "--in") && k + 1 < argc) speed_in = argv[++k];
+    else av[ac++] = argv[k];
+  }
+  av[ac] = NULL;
+  rc = fig_parse(&a, ac, av, "speed",
                  "speed against accuracy: force-balance methods, whole protocol (quasistatic "
-                 "Newton vs overdamped dynamics), scaling, optional features",
+                 "Newton vs overdamped dynamics), scaling, optional features; --in NETWORK_FILE "
+                 "starts parts 1, 3 and 4 from a network file",
                  nreal, opts, 1);
+  free(av);
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   if (!fig_is_root(&a)) return fig_finish(&a, 0);
   t_start = fig_now();
@@ -928,8 +952,12 @@ int main(int argc, char **argv)
       vars[nv++] = (variant){"overdamped xi 1e-4", VX_DYNAMICS_OVERDAMPED, 0.01, 0, 1e-4, 0.1};
     }
   }
-  printf("# libvertex %s speed, scale %s, seed %lu\n", vx_version(), fig_scale_name(a.scale),
-         a.seed);
+  if (speed_in) { /* one network, the file's */
+    rs.nsizes = 1;
+    sc.nsizes = 1;
+  }
+  printf("# libvertex %s speed, scale %s, seed %lu%s%s\n", vx_version(), fig_scale_name(a.scale),
+         a.seed, speed_in ? ", network from " : "", speed_in ? speed_in : "");
   pm = (int)parts;
   if (!(parts >= 1 && parts <= 15 && parts == pm)) {
     fprintf(stderr, "speed: error: --parts must be an integer in 1..15\n");
@@ -1016,7 +1044,9 @@ int main(int argc, char **argv)
              pr.el_newton_cpu, pr.el_od_cpu, r);
     }
   }
-  if (pm & 4) {
+  if ((pm & 4) && sc.nsizes < 2) {
+    printf("  cost per step: one size only (--in), no exponent\n");
+  } else if (pm & 4) {
     fprintf(fig_tsv_file(t), "scaling_exponent\t%.4g\t1.3\t%d\n", expo, expo <= 1.3);
     printf("  cost per step ~ N^%.2f (goal <= N^1.3)\n", expo);
   }

@@ -53,6 +53,21 @@ else
     suite: 'unit')
 endif
 
+# examples/convert and the benchmarks' --in option (issue 20).
+if get_option('examples')
+  vx_convert_deps = [vx_example_exes['convert'], vx_example_exes['bench_protocol'],
+                     vx_example_exes['bench_relax']]
+  foreach f : fig_built
+    if f[0] == 'speed'
+      vx_convert_deps += f[1]
+    endif
+  endforeach
+  test('convert', find_program('bash'),
+    args: [files('convert_smoke.sh'), meson.project_build_root() / 'examples',
+           meson.project_source_root(), meson.current_build_dir()],
+    depends: vx_convert_deps, suite: 'examples', timeout: 300)
+endif
+
 # Failure injection (docs/reliability.md): only in -Dfault_injection=true
 # builds; the ASan run of scripts/test.sh is one. The test replaces
 # SuiteSparse_config's allocator to inject CHOLMOD failures too.
