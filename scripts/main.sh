@@ -22,8 +22,9 @@ set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
+# libqhull-dev: the Voronoi constructor (reentrant Qhull)
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libopenblas0-serial python3 binutils gnuplot-nox)
+  libqhull-dev libopenblas0-serial python3 binutils gnuplot-nox)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh

@@ -59,7 +59,7 @@ case $ranks in
 esac
 
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libopenblas0-serial python3 binutils gnuplot-nox libopenmpi-dev openmpi-bin)
+  libqhull-dev libopenblas0-serial python3 binutils gnuplot-nox libopenmpi-dev openmpi-bin)
 # shellcheck source=scripts/install-missing.sh
 source scripts/install-missing.sh
 install_missing "${packages[@]}"

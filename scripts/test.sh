@@ -23,9 +23,12 @@ root=$(pwd)
 # libopenmpi-dev and openmpi-bin: the plain build is configured with MPI so
 # that the fig3-mpi test (issue 7, acceptance 6) runs rather than skips;
 # gnuplot-nox: the figure tests then check the PNGs too, and the main-smoke
-# test (scripts/main.sh, which needs it) installs nothing itself
+# test (scripts/main.sh, which needs it) installs nothing itself;
+# libqhull-dev: the Voronoi constructor (reentrant Qhull); python3-vtk9: the
+# VTK output is read back by VTK's own reader (tests/test_vtk.py)
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libopenblas0-serial python3 binutils doxygen libopenmpi-dev openmpi-bin gnuplot-nox)
+  libqhull-dev libopenblas0-serial python3 python3-vtk9 binutils doxygen libopenmpi-dev
+  openmpi-bin gnuplot-nox)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh

@@ -20,7 +20,9 @@
 #    the installed vertex/version.h, the energy is finite, and the C and C++
 #    outputs are identical.
 # 5. The README's C example is hello.c verbatim (so the README's code is the
-#    code this test compiles).
+#    code this test compiles), and its "bring your own tissue" example (the
+#    second ```c block) is tissue.c verbatim: built and run as hello.c is,
+#    it must also write tissue.vtp.
 # Exit 77 (skip) when pkg-config or meson is missing; when only the C++
 # compiler is missing the C half runs and the test then exits 77.
 set -euo pipefail
@@ -155,14 +157,26 @@ case " $cflags " in
   *) ok "pkg-config --cflags vertex exposes no CHOLMOD path or build-only define" ;;
 esac
 
-# --- 5. README example = hello.c --------------------------------------------
+# --- 5. README examples = hello.c, tissue.c ----------------------------------
+# readme_block N: the N-th ```c block of the README
+readme_block() {
+  awk -v want="$1" '/^```c[ \t]*$/ { n++; if (n == want) { on = 1; next } }
+    on && /^```/ { exit } on { print }' "$root/README.md"
+}
 if [ -f "$root/README.md" ]; then
-  awk '/^```c[ \t]*$/ { on = 1; next } on && /^```/ { exit } on { print }' "$root/README.md" > "$tmp/readme.c"
+  readme_block 1 > "$tmp/readme.c"
   if cmp -s "$tmp/readme.c" "$srcdir/hello.c"; then
     ok "README.md's C example is tests/infra/downstream/hello.c verbatim"
   else
     diff -u "$srcdir/hello.c" "$tmp/readme.c" | sed 's/^/       /' || true
     fail "README.md's first \`\`\`c block differs from tests/infra/downstream/hello.c (diff above)"
+  fi
+  readme_block 2 > "$tmp/readme_tissue.c"
+  if cmp -s "$tmp/readme_tissue.c" "$srcdir/tissue.c"; then
+    ok "README.md's \"bring your own tissue\" example is tests/infra/downstream/tissue.c verbatim"
+  else
+    diff -u "$srcdir/tissue.c" "$tmp/readme_tissue.c" | sed 's/^/       /' || true
+    fail "README.md's second \`\`\`c block differs from tests/infra/downstream/tissue.c (diff above)"
   fi
 else
   fail "$root/README.md does not exist"
@@ -178,7 +192,7 @@ want_version=$(awk '/#define VX_VERSION_(MAJOR|MINOR|PATCH) / { v[$2] = $3 }
   END { print v["VX_VERSION_MAJOR"] "." v["VX_VERSION_MINOR"] "." v["VX_VERSION_PATCH"] }' \
   "$incdir/vertex/version.h")
 
-cp "$srcdir/hello.c" "$srcdir/hello.cpp" "$work/"
+cp "$srcdir/hello.c" "$srcdir/hello.cpp" "$srcdir/tissue.c" "$work/"
 
 # run_program NAME: run $work/NAME against the installed library and check
 # its output; the output is left in $work/NAME.out
@@ -224,6 +238,21 @@ if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cf
 else
   cat "$work/cc.log"
   fail "compiling hello.c against the installed libvertex failed (log above)"
+fi
+
+# shellcheck disable=SC2086
+if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
+      -o tissue_c tissue.c $libs) > "$work/cc_tissue.log" 2>&1; then
+  ok "built tissue.c (README: bring your own tissue) the same way"
+  run_program tissue_c
+  if head -c 200 "$work/tissue.vtp" 2> /dev/null | grep -q '<VTKFile type="PolyData"'; then
+    ok "tissue_c wrote tissue.vtp (VTK XML PolyData)"
+  else
+    fail "tissue_c did not write a VTK PolyData file tissue.vtp"
+  fi
+else
+  cat "$work/cc_tissue.log"
+  fail "compiling tissue.c against the installed libvertex failed (log above)"
 fi
 
 if [ -z "$cxx" ]; then
