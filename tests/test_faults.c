@@ -9,7 +9,8 @@
  * solver, relaxation with perturbed tensions, clone, analyser attached to a
  * sheared protocol with T1 events, a subcellular analyser fed with frames
  * across a division and a merge (vx_topology_apply), checkpoint
- * save and load, a step of the loaded protocol, network write and read.
+ * save and load, a step of the loaded protocol, network write and read,
+ * a network from polygons, a Voronoi start, VTK output and a series frame.
  *
  * VX_FAULT_STRIDE=s injects every s-th k only (default 1: every k).
  *
@@ -32,6 +33,7 @@
 #include "vertex/protocol.h"
 #include "vertex/topology.h"
 #include "vertex/triangulation.h"
+#include "vertex/vtk.h"
 
 /* ---- CHOLMOD allocation hooks (this test only) ------------------------ */
 static long ss_countdown = -1, ss_count = 0;
@@ -144,7 +146,7 @@ static void scenario(run_result *r, const char *dir)
 {
   unsigned long long seed = 7;
   run_ctx c = {r, 1};
-  vx_network *net = NULL, *copy = NULL, *net2 = NULL, *back = NULL;
+  vx_network *net = NULL, *copy = NULL, *net2 = NULL, *back = NULL, *poly = NULL, *vor = NULL;
   vx_solver *s = NULL;
   vx_analyser *a = NULL, *a2 = NULL;
   vx_protocol *p = NULL, *p2 = NULL;
@@ -152,13 +154,15 @@ static void scenario(run_result *r, const char *dir)
   vx_event_counts ec;
   vx_shear_decomposition d;
   vx_nematic q;
-  char ckpt[512], netf[512];
+  char ckpt[512], netf[512], vtkf[512], series[512], pvd[600];
   vx_status st;
   size_t b;
   int k;
   memset(r, 0, sizeof *r);
   snprintf(ckpt, sizeof ckpt, "%s/faults-%ld.ckpt", dir, (long)getpid());
   snprintf(netf, sizeof netf, "%s/faults-%ld.net", dir, (long)getpid());
+  snprintf(vtkf, sizeof vtkf, "%s/faults-%ld.vtp", dir, (long)getpid());
+  snprintf(series, sizeof series, "%s/faults-%ld-series", dir, (long)getpid());
 
   st = CALL(&c, vx_network_create_hexagonal(&net, 4, 4, NULL));
   RETRY(&c, st, vx_network_create_hexagonal(&net, 4, 4, NULL));
@@ -235,6 +239,43 @@ static void scenario(run_result *r, const char *dir)
   if (st != VX_OK) goto out;
   st = CALL(&c, vx_network_read(&back, netf));
   RETRY(&c, st, vx_network_read(&back, netf));
+  if (st != VX_OK) goto out;
+
+  /* issue 20: a network rebuilt from the polygons of another, a Voronoi
+   * start (Qhull's own allocations are not injected), VTK output and a
+   * series frame */
+  {
+    size_t nv = vx_network_vertex_count(back), nc = vx_network_cell_count(back), ne = 0, cc;
+    double *xy = malloc(2 * nv * sizeof(double));
+    size_t *start = malloc((nc + 1) * sizeof(size_t)), *cv = malloc(2 * 3 * nv * sizeof(size_t));
+    vx_tensor box;
+    vx_vtk_series *ser = NULL;
+    vx_network_get_positions(back, xy);
+    vx_network_box_matrix(back, &box);
+    start[0] = 0;
+    for (cc = 0; cc < nc; cc++) {
+      ne += vx_network_cell_polygon(back, cc, 64, cv + ne, NULL);
+      start[cc + 1] = ne;
+    }
+    st = CALL(&c, vx_network_create_polygons(&poly, nv, xy, nc, start, cv, &box, NULL));
+    RETRY(&c, st, vx_network_create_polygons(&poly, nv, xy, nc, start, cv, &box, NULL));
+    free(xy);
+    free(start);
+    free(cv);
+    if (st != VX_OK) goto out;
+    st = CALL(&c, vx_network_create_voronoi(&vor, 12, 1.0, 3, 1, NULL));
+    RETRY(&c, st, vx_network_create_voronoi(&vor, 12, 1.0, 3, 1, NULL));
+    if (st != VX_OK) goto out;
+    st = CALL(&c, vx_network_write_vtk(vor, vtkf));
+    RETRY(&c, st, vx_network_write_vtk(vor, vtkf));
+    st = CALL(&c, vx_vtk_series_create(&ser, series, NULL));
+    RETRY(&c, st, vx_vtk_series_create(&ser, series, NULL));
+    if (st == VX_OK) {
+      st = CALL(&c, vx_vtk_series_write(ser, poly, 0.0));
+      RETRY(&c, st, vx_vtk_series_write(ser, poly, 0.0));
+    }
+    vx_vtk_series_destroy(ser);
+  }
 out:
   stop_injection();
   vx_protocol_destroy(p2);
@@ -246,8 +287,15 @@ out:
   vx_solver_destroy(s);
   vx_network_destroy(copy);
   vx_network_destroy(net);
+  vx_network_destroy(poly);
+  vx_network_destroy(vor);
   remove(ckpt);
   remove(netf);
+  remove(vtkf);
+  snprintf(pvd, sizeof pvd, "%s.pvd", series);
+  remove(pvd);
+  snprintf(pvd, sizeof pvd, "%s_000000.vtp", series);
+  remove(pvd);
 }
 
 /* Sweep k = 0, stride, 2 stride, ... < n with the given injector. */
