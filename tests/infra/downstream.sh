@@ -158,26 +158,20 @@ case " $cflags " in
 esac
 
 # --- 5. README examples = hello.c, tissue.c ----------------------------------
-# readme_block N: the N-th ```c block of the README
+# readme_block N FILE WHAT: the N-th ```c block of the README is FILE verbatim
 readme_block() {
   awk -v want="$1" '/^```c[ \t]*$/ { n++; if (n == want) { on = 1; next } }
-    on && /^```/ { exit } on { print }' "$root/README.md"
+    on && /^```/ { exit } on { print }' "$root/README.md" > "$tmp/readme_$1.c"
+  if cmp -s "$tmp/readme_$1.c" "$srcdir/$2"; then
+    ok "README.md's $3 is tests/infra/downstream/$2 verbatim"
+  else
+    diff -u "$srcdir/$2" "$tmp/readme_$1.c" | sed 's/^/       /' || true
+    fail "README.md's $3 (\`\`\`c block $1) differs from tests/infra/downstream/$2 (diff above)"
+  fi
 }
 if [ -f "$root/README.md" ]; then
-  readme_block 1 > "$tmp/readme.c"
-  if cmp -s "$tmp/readme.c" "$srcdir/hello.c"; then
-    ok "README.md's C example is tests/infra/downstream/hello.c verbatim"
-  else
-    diff -u "$srcdir/hello.c" "$tmp/readme.c" | sed 's/^/       /' || true
-    fail "README.md's first \`\`\`c block differs from tests/infra/downstream/hello.c (diff above)"
-  fi
-  readme_block 2 > "$tmp/readme_tissue.c"
-  if cmp -s "$tmp/readme_tissue.c" "$srcdir/tissue.c"; then
-    ok "README.md's \"bring your own tissue\" example is tests/infra/downstream/tissue.c verbatim"
-  else
-    diff -u "$srcdir/tissue.c" "$tmp/readme_tissue.c" | sed 's/^/       /' || true
-    fail "README.md's second \`\`\`c block differs from tests/infra/downstream/tissue.c (diff above)"
-  fi
+  readme_block 1 hello.c "C example"
+  readme_block 2 tissue.c "\"bring your own tissue\" example"
 else
   fail "$root/README.md does not exist"
 fi
