@@ -482,7 +482,26 @@ VX_API vx_status vx_network_create_voronoi(vx_network **out, size_t n_cells, dou
                                            const vx_mechanics *mech);
 
 /**
+ * @brief Write @p net as VTK XML PolyData (.vtp) for ParaView / VisIt with
+ *        every field: cells as polygons, written whole (unwrapped), with
+ *        area, perimeter, shape index, elongation (Q_xx, Q_xy, |Q|, angle),
+ *        sides and cell id; bonds as lines with tension and length; the box
+ *        as field data. The layout and the choice of fields
+ *        (vx_network_write_vtk_fields(), time series) are in vertex/vtk.h.
+ *        The write is atomic (temporary file, fsync, rename).
+ * @param[in] net  Network (positions, box and tensions must be finite).
+ * @param[in] path Output file, conventionally ending in .vtp.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument); VX_ERR_NUMERIC (a
+ *         non-finite position, box entry or tension: no file is written);
+ *         VX_ERR_IO; VX_ERR_NOMEM.
+ * @since 0.3
+ */
+VX_API vx_status vx_network_write_vtk(const vx_network *net, const char *path);
+
+/**
  * @brief Shape index P / sqrt(A) of cell @p c (3.722 for a regular hexagon).
+ * @param[in] net Network.
+ * @param[in] c   Cell index.
  * @return The shape index (dimensionless); NaN if @p c is out of range or
  *         the area is not positive.
  * @since 0.3

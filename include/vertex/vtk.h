@@ -20,6 +20,8 @@
  * - point data "vertex_id" (Int64): the network vertex id of every point;
  * - field data "box" (1 tuple, 4 components: h_xx, h_xy, h_yx, h_yy) and,
  *   in a series, "TimeValue" and "step".
+ * vx_network_write_vtk() (declared in vertex/network.h) writes every field;
+ * vx_network_write_vtk_fields() a choice.
  * Arrays are inline base64 binary (exact doubles, NaN preserved), little
  * or big endian as the machine. Every file is written atomically
  * (temporary file, fsync, rename).
@@ -51,15 +53,6 @@ typedef enum vx_vtk_field {
   VX_VTK_BONDS = 1 << 6,       /**< Bonds as lines with "bond_index", "tension" [K A0^{3/2}] and "length" [sqrt(A0)]. */
   VX_VTK_ALL = (1 << 7) - 1    /**< Everything above (vx_network_write_vtk()). */
 } vx_vtk_field;
-
-/**
- * @brief Write @p net as VTK XML PolyData with every field (::VX_VTK_ALL).
- * @param[in] net  Network (positions and box must be finite).
- * @param[in] path Output file, conventionally ending in .vtp.
- * @return As vx_network_write_vtk_fields().
- * @since 0.3
- */
-VX_API vx_status vx_network_write_vtk(const vx_network *net, const char *path);
 
 /**
  * @brief Write @p net as VTK XML PolyData with a choice of fields.
@@ -114,7 +107,8 @@ VX_API vx_status vx_vtk_series_create(vx_vtk_series **out, const char *prefix,
                                       const vx_vtk_series_options *opts);
 
 /**
- * @brief Write one frame of @p net at time @p time and update the .pvd.
+ * @brief Write one frame of @p net at time @p time and update the .pvd
+ *        (the frame's "step" field is then its frame index).
  * @param[in,out] s    Series.
  * @param[in]     net  Network.
  * @param[in]     time Time stamp of the frame [tau_Lambda], finite.
