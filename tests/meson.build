@@ -27,7 +27,7 @@ vx_unit_tests = {
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
   # issue 20: polygons, Voronoi, shapes (docs/polygons-vtk.md)
   'polygons': [['test_polygons.c'], [vx_test_dep], 300],
-  'voronoi': [['test_voronoi.c'], [vx_test_dep], 600],
+  'voronoi': [['test_voronoi.c'], [vx_test_dep, thread_dep], 600],
 }
 
 # tests/data: stored inputs of regression tests (tests/data/README.md)

@@ -4,6 +4,7 @@
  * Newton to 1e-10; the same seed gives bitwise the same network; the mean
  * shape index after relaxation is printed (docs/polygons-vtk.md records
  * it). */
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -202,6 +203,39 @@ static void test_box_and_seeds(void)
   vx_network_destroy(a);
 }
 
+/* No global state: Voronoi networks (Qhull runs) on two threads at once
+ * are bitwise the ones made alone. */
+typedef struct {
+  unsigned long seed;
+  vx_network *net;
+  vx_status st;
+} job;
+
+static void *worker(void *arg)
+{
+  job *j = arg;
+  j->st = vx_network_create_voronoi(&j->net, 400, 1.0, j->seed, 5, NULL);
+  return NULL;
+}
+
+static void test_threads(void)
+{
+  job jobs[2] = {{5, NULL, VX_OK}, {6, NULL, VX_OK}};
+  pthread_t th[2];
+  int i;
+  for (i = 0; i < 2; i++) pthread_create(&th[i], NULL, worker, &jobs[i]);
+  for (i = 0; i < 2; i++) pthread_join(th[i], NULL);
+  for (i = 0; i < 2; i++) {
+    vx_network *alone = NULL;
+    VXT_STATUS(jobs[i].st, VX_OK, "Voronoi network on a thread");
+    vx_network_create_voronoi(&alone, 400, 1.0, jobs[i].seed, 5, NULL);
+    VXT_CHECK(jobs[i].net && identical(jobs[i].net, alone),
+              "seed %lu: two threads at once give the networks made alone", jobs[i].seed);
+    vx_network_destroy(alone);
+    vx_network_destroy(jobs[i].net);
+  }
+}
+
 static void test_bad(void)
 {
   vx_network *n = (vx_network *)&n;
@@ -225,6 +259,7 @@ int main(void)
 {
   test_bad();
   test_box_and_seeds();
+  test_threads();
   test_sizes();
   test_raw();
   return vxt_finish("voronoi");
