@@ -26,6 +26,9 @@ vx_unit_tests = {
   'numeric': [['test_numeric.c'], [vx_test_dep_internal], 120],
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],
   'precond': [['test_precond.c'], [vx_test_dep_internal, cholmod_dep], 120],
+  # issue 20: polygons, Voronoi, shapes (docs/polygons-vtk.md)
+  'polygons': [['test_polygons.c'], [vx_test_dep], 300],
+  'voronoi': [['test_voronoi.c'], [vx_test_dep, thread_dep], 600],
 }
 
 # tests/data: stored inputs of regression tests (tests/data/README.md)
@@ -35,6 +38,36 @@ foreach name, spec : vx_unit_tests
   test(name, exe, suite: 'unit', timeout: spec[2],
     workdir: meson.current_build_dir())
 endforeach
+
+# VTK output read back by VTK's own reader (issue 20; Debian: python3-vtk9),
+# with Debian's /usr/bin/python3 (the python3 on PATH may be another one,
+# without the Debian modules); tests/vtk_export.c writes the files.
+vx_vtk_export = executable('vtk_export', 'vtk_export.c', dependencies: [vx_test_dep, m_dep])
+vx_debian_python = find_program('/usr/bin/python3', required: false)
+if vx_debian_python.found()
+  test('vtk', vx_debian_python,
+    args: [files('test_vtk.py'), vx_vtk_export, meson.current_build_dir()],
+    suite: 'unit', timeout: 300)
+else
+  test('vtk', find_program('bash'),
+    args: ['-c', 'echo "SKIP: /usr/bin/python3 not found (Debian: python3, python3-vtk9)"; exit 77'],
+    suite: 'unit')
+endif
+
+# examples/convert and the benchmarks' --in option (issue 20).
+if get_option('examples')
+  vx_convert_deps = [vx_example_exes['convert'], vx_example_exes['bench_protocol'],
+                     vx_example_exes['bench_relax']]
+  foreach f : fig_built
+    if f[0] == 'speed'
+      vx_convert_deps += f[1]
+    endif
+  endforeach
+  test('convert', find_program('bash'),
+    args: [files('convert_smoke.sh'), meson.project_build_root() / 'examples',
+           meson.project_source_root(), meson.current_build_dir()],
+    depends: vx_convert_deps, suite: 'examples', timeout: 300)
+endif
 
 # Failure injection (docs/reliability.md): only in -Dfault_injection=true
 # builds; the ASan run of scripts/test.sh is one. The test replaces
