@@ -66,7 +66,7 @@ int main(int argc, char **argv)
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
   double tol = 0, noise = VX_TABLE1_DELTA_LAMBDA, warm = 0;
-  int frozen = 0, pcg = -1;
+  int frozen = 0, pcg = -1, global = 0, paper = 0;
   double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to;
   unsigned long seed = 1;
   const char *in = NULL;
@@ -90,11 +90,13 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--frozen")) frozen = 1;
     else if (!strcmp(argv[i], "--pcg") && i + 1 < argc) pcg = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--warm") && i + 1 < argc) warm = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--global") && i + 1 < argc) global = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--paper")) paper = 1;
     else if (!strcmp(argv[i], "--in") && i + 1 < argc) in = argv[++i];
     else {
       printf("usage: %s [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear v0] [--seed S] "
              "[--no-lagged] [--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] "
-             "[--frozen] [--pcg N] [--warm T]\n", argv[0]);
+             "[--frozen] [--pcg N] [--warm T] [--global K] [--paper]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -105,8 +107,10 @@ int main(int argc, char **argv)
   }
   if (in) snprintf(size, sizeof size, "%zu cells from %.40s", vx_network_cell_count(net), in);
   else snprintf(size, sizeof size, "%dx%d", n, n);
-  vx_protocol_options_init(&o);
+  if (paper) vx_protocol_options_init_paper(&o);
+  else vx_protocol_options_init(&o);
   o.seed = seed;
+  if (global > 0) o.global_interval = global;
   o.solver.lagged_factor = lagged;
   o.solver.reuse_ordering = reuse;
   o.solver.ordering = ordering;

@@ -15,7 +15,8 @@
  * (formats 1-2 load with 0: the protocol's default, l_t1), stores
  * delta_lambda once (the "noise" line keeps the resolved lambda0 only) and
  * stores the solver's preconditioner ("precond") instead of the matrix of
- * its factor ("factor"). */
+ * its factor ("factor") and the "local" line (global_interval and the
+ * local relaxation thresholds). */
 #define VX_CHECKPOINT_FORMAT 3
 #define VX_RNG_NAME "mt19937"
 
@@ -70,6 +71,8 @@ static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
           so->fire_dt, so->fire_dt_max, so->lagged_factor, so->max_pcg_iterations,
           so->stop_bond_length);
   fprintf(f, "dynamics %d %a %a\n", (int)o->dynamics, o->friction, o->integrator_dt);
+  fprintf(f, "local %d %a %a %d\n", o->global_interval, o->local_bond_length, o->local_cell_area,
+          o->stationary_tensions);
   fprintf(f, "counts %zu %zu %zu %zu %zu %zu\n", p->counts.t1, p->counts.t1_reverted,
           p->counts.extrusions, p->counts.divisions, p->counts.merges, p->counts.splits);
   fprintf(f, "rng %s %zu ", VX_RNG_NAME, n);
@@ -205,6 +208,17 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
         (st = vx__read_double(r, "integrator dt", &o->integrator_dt)) != VX_OK)
       return st;
     o->dynamics = (vx_dynamics)dyn;
+  }
+  if (version >= 3) {
+    /* older formats balance globally at every step, as 0.2 did */
+    if ((st = vx__read_keyword(r, "local")) != VX_OK ||
+        (st = vx__read_int(r, "global interval", 1, INT_MAX, &o->global_interval)) != VX_OK ||
+        (st = vx__read_double(r, "local bond length", &o->local_bond_length)) != VX_OK ||
+        (st = vx__read_double(r, "local cell area", &o->local_cell_area)) != VX_OK ||
+        (st = vx__read_int(r, "stationary tensions", 0, 1, &o->stationary_tensions)) != VX_OK)
+      return st;
+  } else {
+    o->global_interval = 1;
   }
   if ((st = vx__read_keyword(r, "counts")) != VX_OK ||
       (st = vx__read_size(r, "T1 count", (size_t)LONG_MAX, &p->counts.t1)) != VX_OK ||

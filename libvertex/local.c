@@ -283,19 +283,41 @@ static vx_status vx__local_work(vx_local *lc, const vx_network *net, size_t n)
   return VX_OK;
 }
 
+/* A touched bond shorter than lstop that was not that short at the start
+ * (-1 if none). */
+static long vx__local_short(const vx_local *lc, const vx_network *net, double lstop)
+{
+  size_t i;
+  for (i = 0; i < lc->npb; i++) {
+    double l[2];
+    if (lc->bmark[lc->pbond[i]] != lc->stamp) continue; /* already short at the start */
+    vx__bond_vector(net, lc->pbond[i], l);
+    if (l[0] * l[0] + l[1] * l[1] < lstop * lstop) return lc->pbond[i];
+  }
+  return -1;
+}
+
 vx_status vx__local_relax(vx_local *lc, vx_network *net, unsigned long long hash,
                           const int *seeds, size_t nseeds, int rings, double ftol, int maxit,
-                          int *moved)
+                          double lstop, long *short_bond, int *moved)
 {
   size_t n, i;
   double pc, ps, lmean = 0;
   int it;
   vx_status st;
   *moved = 0;
+  *short_bond = -1;
   if ((st = vx__local_incidence(lc, net, hash)) != VX_OK) return st;
   vx__local_patch(lc, net, seeds, nseeds, rings);
   n = 2 * lc->npv;
   if (n == 0) return VX_OK;
+  if (lstop > 0)
+    for (i = 0; i < lc->npb; i++) {
+      /* bonds already shorter than lstop do not stop it: unmark them */
+      double l[2];
+      vx__bond_vector(net, lc->pbond[i], l);
+      if (l[0] * l[0] + l[1] * l[1] < lstop * lstop) lc->bmark[lc->pbond[i]] = 0;
+    }
   if ((st = vx__local_work(lc, net, n)) != VX_OK) goto done;
   vx__active_nematic(net, &pc, &ps);
   for (i = 0; i < lc->npb; i++) {
@@ -353,6 +375,7 @@ vx_status vx__local_relax(vx_local *lc, vx_network *net, unsigned long long hash
       break;
     }
     *moved = 1;
+    if (lstop > 0 && (*short_bond = vx__local_short(lc, net, lstop)) >= 0) break;
   }
 done:
   for (i = 0; i < lc->npv; i++) lc->lidx[lc->pv[i]] = -1;

@@ -29,11 +29,13 @@ void vx__local_free(vx_local *lc);
 /* Relax the vertices within `rings` cell rings of the seeds (indices) at
  * fixed other vertices, to a local max force below ftol or for at most
  * maxit iterations (each step decreases W, so it never makes the state
- * worse; it stops where the dense model fails). *moved = 1 if the
- * positions changed. hash: topology fingerprint of net (for the cached
- * incidence lists). */
+ * worse; it stops where the dense model fails). A touched bond that
+ * becomes shorter than lstop (> 0; not one already that short) stops it
+ * too: *short_bond is its index, else -1 (it has no minimum at finite
+ * length; a T1 merges it). *moved = 1 if the positions changed. hash:
+ * topology fingerprint of net (for the cached incidence lists). */
 vx_status vx__local_relax(vx_local *lc, vx_network *net, unsigned long long hash,
                           const int *seeds, size_t nseeds, int rings, double ftol, int maxit,
-                          int *moved);
+                          double lstop, long *short_bond, int *moved);
 
 #endif

@@ -350,7 +350,7 @@ static double vx__cell_area_direct(const vx_network *net, size_t c, double *peri
   for (k = 0; k < n; k++) {
     vx__edge_vector(net, net->cell_edge[s + k], l);
     a += rx * (ry + l[1]) - (rx + l[0]) * ry;
-    p += hypot(l[0], l[1]);
+    if (perimeter) p += hypot(l[0], l[1]); /* (the area alone is wanted most often) */
     rx += l[0];
     ry += l[1];
   }

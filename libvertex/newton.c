@@ -497,8 +497,34 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
       if (ns < VX_NEWTON_LOCAL_SEEDS) ns++;
     }
   }
-  return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
-                         fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, moved);
+  {
+    long sb;
+    /* (the caller checks for a stop at a short bond) */
+    return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
+                           fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, 0, &sb, moved);
+  }
+}
+
+vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *seeds,
+                                   const size_t *start, size_t ngroups, long *short_bond,
+                                   long *iterations)
+{
+  unsigned long long h = vx__topology_hash(net);
+  size_t k;
+  long it0 = 0;
+  *short_bond = -1;
+  for (k = 0; k < ngroups; k++) {
+    int moved;
+    vx_status st;
+    it0 = s->local.hash == h ? s->local.iterations : 0;
+    st = vx__local_relax(&s->local, net, h, seeds + start[k], start[k + 1] - start[k],
+                         VX_NEWTON_LOCAL_RINGS, s->opt.force_tolerance, VX_NEWTON_LOCAL_ITER,
+                         s->opt.stop_bond_length, short_bond, &moved);
+    if (iterations) *iterations += s->local.iterations - it0;
+    if (st != VX_OK) return st;
+    if (*short_bond >= 0) return VX_OK;
+  }
+  return VX_OK;
 }
 
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)

@@ -4,6 +4,7 @@
 #include "protocol_internal.h"
 #include "shape.h"
 #include "overdamped.h"
+#include "solver_patches.h"
 
 #include <limits.h>
 #include <math.h>
@@ -12,6 +13,11 @@
 
 #define VX_DEFAULT_SUBSTEP_DEPTH 6
 #define VX_DEFAULT_TOPOLOGY_ROUNDS 20
+/* the far field is balanced every this many steps (vertex/protocol.h) */
+#define VX_DEFAULT_GLOBAL_INTERVAL 1
+#define VX_DEFAULT_LOCAL_BOND 0.1 /* sqrt(A0) */
+#define VX_DEFAULT_LOCAL_AREA 0.1 /* A0 */
+#define VX_PAPER_FORCE_TOL 1e-10  /* K A0^{3/2}, the paper's method */
 #define VX_DEFAULT_FRICTION 1e-3
 /* integrator_dt = 0: this fraction of xi / (K A0) (vertex/protocol.h) */
 #define VX_AUTO_STEP_FRACTION 0.1
@@ -35,6 +41,29 @@ void vx_protocol_options_init(vx_protocol_options *o)
   o->dynamics = VX_DYNAMICS_QUASISTATIC;
   o->friction = VX_DEFAULT_FRICTION;
   o->integrator_dt = 0;
+  o->global_interval = VX_DEFAULT_GLOBAL_INTERVAL;
+  o->local_bond_length = VX_DEFAULT_LOCAL_BOND;
+  o->local_cell_area = VX_DEFAULT_LOCAL_AREA;
+  o->stationary_tensions = 0;
+}
+
+void vx_protocol_options_init_paper(vx_protocol_options *o)
+{
+  if (!o) return;
+  vx_protocol_options_init(o);
+  o->dt = VX_TABLE1_DT;
+  o->solver.force_tolerance = VX_PAPER_FORCE_TOL;
+  o->global_interval = 1;
+}
+
+/* The layouts callers may have been compiled with (docs/api-stability.md):
+ * 0.1 ends before `dynamics`, 0.2 before `global_interval`. */
+static size_t vx__options_known_size(size_t n)
+{
+  const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
+  const size_t size_0_2 = offsetof(vx_protocol_options, global_interval);
+  if (n == size_0_1 || n == size_0_2) return n;
+  return n >= sizeof(vx_protocol_options) ? sizeof(vx_protocol_options) : 0;
 }
 
 /* The checks shared by the options and the setters of values that may
@@ -89,6 +118,17 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
   if (o->max_topology_rounds < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "max_topology_rounds = %d must be >= 1",
                     o->max_topology_rounds);
+  if (o->global_interval < 1)
+    return vx__fail(VX_ERR_INVALID_ARG, "global_interval = %d must be >= 1", o->global_interval);
+  if (!(o->local_bond_length > 0) || !isfinite(o->local_bond_length))
+    return vx__fail(VX_ERR_INVALID_ARG, "local_bond_length = %g must be finite and > 0",
+                    o->local_bond_length);
+  if (!(o->local_cell_area >= 0) || !isfinite(o->local_cell_area))
+    return vx__fail(VX_ERR_INVALID_ARG, "local_cell_area = %g must be finite and >= 0",
+                    o->local_cell_area);
+  if (o->stationary_tensions != 0 && o->stationary_tensions != 1)
+    return vx__fail(VX_ERR_INVALID_ARG, "stationary_tensions = %d must be 0 or 1",
+                    o->stationary_tensions);
   if ((st = vx__check_dynamics(o->dynamics)) != VX_OK ||
       (st = vx__check_friction(o->friction)) != VX_OK ||
       (st = vx__check_integrator_dt(o->integrator_dt)) != VX_OK ||
@@ -96,6 +136,9 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
     return st;
   return vx__topology_options_validate(&o->topo);
 }
+
+static vx_status vx__ou_apply(vx_network *net, double lambda0, double dl, double dt, double tau,
+                              const vx_random *noise);
 
 vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol_options *o)
 {
@@ -141,23 +184,28 @@ vx_status vx_protocol_create(vx_protocol **out, vx_network *net, const vx_protoc
   *out = NULL;
   if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: network is NULL");
   if (opts) {
-    /* the 0.1 layout ends before `dynamics` (docs/api-stability.md): its
-     * fields are taken, the 0.2 fields keep their defaults */
-    const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
-    if (opts->struct_size == size_0_1) {
-      vx_protocol_options_init(&o);
-      memcpy((char *)&o + sizeof o.struct_size, (const char *)opts + sizeof o.struct_size,
-             size_0_1 - sizeof o.struct_size);
-    } else {
-      if (opts->struct_size < sizeof o) return vx__protocol_validate(opts);
-      o = *opts;
-    }
+    /* an older layout: its fields are taken, the later ones keep their
+     * defaults */
+    size_t n = vx__options_known_size(opts->struct_size);
+    if (n == 0) return vx__protocol_validate(opts);
+    vx_protocol_options_init(&o);
+    memcpy((char *)&o + sizeof o.struct_size, (const char *)opts + sizeof o.struct_size,
+           n - sizeof o.struct_size);
   } else {
     vx_protocol_options_init(&o);
   }
   if ((st = vx__protocol_validate(&o)) != VX_OK) return st;
   if ((st = vx_network_check(net)) != VX_OK) return st;
-  return vx__protocol_new(out, net, &o);
+  if ((st = vx__protocol_new(out, net, &o)) != VX_OK) return st;
+  if (o.stationary_tensions && o.delta_lambda > 0) {
+    /* the OU step over an infinite time: N(lambda0, delta_lambda^2) */
+    st = vx__ou_apply(net, (*out)->lambda0, o.delta_lambda, INFINITY, o.tau, &(*out)->random);
+    if (st != VX_OK) {
+      vx_protocol_destroy(*out);
+      *out = NULL;
+    }
+  }
+  return st;
 }
 
 void vx_protocol_destroy(vx_protocol *p)
@@ -167,6 +215,8 @@ void vx_protocol_destroy(vx_protocol *p)
   vx_solver_destroy(p->solver);
   vx_network_destroy(p->snapshot);
   vx__free(p->lam_saved);
+  vx__free(p->seeds);
+  vx__free(p->seed_start);
   vx__free(p->obs);
   vx__free(p);
 }
@@ -239,18 +289,16 @@ vx_status vx_protocol_set_tolerance(vx_protocol *p, double tol)
 
 vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opts)
 {
-  const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
   size_t n;
   if (!p || !opts) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_get_options: NULL argument");
-  n = opts->struct_size;
-  if (n != size_0_1 && n < sizeof *opts)
+  n = vx__options_known_size(opts->struct_size);
+  if (n == 0)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_get_options: opts.struct_size is %zu, expected %zu: call "
                     "vx_protocol_options_init() first",
-                    n, sizeof *opts);
+                    opts->struct_size, sizeof *opts);
   /* only the layout the caller was compiled with (docs/api-stability.md) */
-  memcpy((char *)opts + sizeof n, (const char *)&p->opt + sizeof n,
-         (n == size_0_1 ? n : sizeof *opts) - sizeof n);
+  memcpy((char *)opts + sizeof n, (const char *)&p->opt + sizeof n, n - sizeof n);
   return VX_OK;
 }
 
@@ -332,7 +380,7 @@ void vx_protocol_timing(const vx_protocol *p, double *tensions, double *box, dou
   if (observers) *observers = p->t_observers;
 }
 
-static void vx__fill_obs(const vx_protocol *p, vx_observables *o)
+static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int shapes)
 {
   double s[4];
   memset(o, 0, sizeof *o);
@@ -355,13 +403,16 @@ static void vx__fill_obs(const vx_protocol *p, vx_observables *o)
   o->solver = p->last_stats;
   o->substeps = p->last_substeps;
   o->relaxations = p->last_relaxations;
-  vx__shape_observables(p->net, o); /* since 0.3: shape.c */
+  /* since 0.3 (shape.c): O(N) per cell triangles, so only where a step's
+   * state is reported, not at every phase */
+  if (shapes) vx__shape_observables(p->net, o);
+  o->balanced = p->balanced;
 }
 
 vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)
 {
   if (!p || !obs) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_observables: NULL argument");
-  vx__fill_obs(p, obs);
+  vx__fill_obs(p, obs, 1);
   return VX_OK;
 }
 
@@ -375,7 +426,7 @@ static vx_status vx__notify(vx_protocol *p, vx_phase phase)
   vx_status st = VX_OK;
   if (!p->user.fn && p->nobs == 0) return VX_OK;
   t0 = vx__now();
-  vx__fill_obs(p, &o);
+  vx__fill_obs(p, &o, phase == VX_PHASE_START || phase == VX_PHASE_STEP_END);
   p->notifying = 1;
   if (p->user.fn) st = p->user.fn(p->user.ctx, p->net, phase, &o);
   for (i = 0; i < p->nobs && st == VX_OK; i++) st = p->obs[i].fn(p->obs[i].ctx, p->net, phase, &o);
@@ -501,7 +552,8 @@ static vx_status vx__topology_round(vx_protocol *p, int *changed)
   o.lambda0 = p->lambda0;
   o.delta_lambda = p->opt.delta_lambda;
   p->topology_clock = vx__now();
-  st = vx_topology_pass(p->net, &o, &p->random, p->time, vx__on_class, p, &p->counts, changed);
+  st = vx__topology_pass_trusted(p->net, &o, &p->random, p->time, vx__on_class, p, &p->counts,
+                                 changed);
   p->t_topology += vx__now() - p->topology_clock;
   return st;
 }
@@ -535,6 +587,92 @@ static vx_status vx__overdamped_substep(vx_protocol *p, double dt, double t_end)
   return VX_OK;
 }
 
+/* Append a group of seed vertices for a local relaxation. */
+static vx_status vx__seed_group(vx_protocol *p, const int *v, size_t n, size_t *ns, size_t *ng)
+{
+  if (*ns + n > p->cap_seeds) {
+    size_t cap = 2 * (*ns + n) + 64;
+    int *q = vx__realloc_array(p->seeds, cap, sizeof(int));
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory for the local relaxations");
+    p->seeds = q;
+    p->cap_seeds = cap;
+  }
+  if (*ng + 2 > p->cap_groups) {
+    size_t cap = 2 * (*ng + 2) + 32;
+    size_t *q = vx__realloc_array(p->seed_start, cap, sizeof(size_t));
+    if (!q) return vx__fail(VX_ERR_NOMEM, "out of memory for the local relaxations");
+    p->seed_start = q;
+    p->cap_groups = cap;
+  }
+  if (*ng == 0) p->seed_start[0] = 0;
+  memcpy(p->seeds + *ns, v, n * sizeof(int));
+  *ns += n;
+  p->seed_start[++*ng] = *ns;
+  return VX_OK;
+}
+
+/* Between global force balances (global_interval): relax the patches
+ * around the bonds shorter than local_bond_length and the cells smaller
+ * than local_cell_area, where T1s and extrusions happen, each with the
+ * rest of the network held fixed. A bond that crosses the T1 threshold
+ * stops it (the topology round merges it). */
+static vx_status vx__local_relax_patches(vx_protocol *p)
+{
+  vx_network *net = p->net;
+  size_t b, c, ns = 0, ng = 0;
+  double lb = p->opt.local_bond_length, la = p->opt.local_cell_area, t0 = vx__now();
+  long sb = -1, it0 = p->local_iterations;
+  vx_status st = VX_OK;
+  for (b = 0; b < net->nb && st == VX_OK; b++) {
+    double l[2];
+    vx__bond_vector(net, (int)b, l);
+    if (l[0] * l[0] + l[1] * l[1] < lb * lb) st = vx__seed_group(p, net->bond_v + 2 * b, 2, &ns, &ng);
+  }
+  for (c = 0; la > 0 && c < net->nc && st == VX_OK; c++) {
+    if (!(vx_network_cell_area(net, c) < la)) continue;
+    {
+      int v[VX_EVENT_RING_MAX];
+      size_t k, n = net->cell_start[c + 1] - net->cell_start[c];
+      if (n > VX_EVENT_RING_MAX) n = VX_EVENT_RING_MAX;
+      for (k = 0; k < n; k++) v[k] = vx__edge_from(net, net->cell_edge[net->cell_start[c] + k]);
+      st = vx__seed_group(p, v, n, &ns, &ng);
+    }
+  }
+  if (st == VX_OK && ng > 0)
+    st = vx__solver_relax_patches(p->solver, net, p->seeds, p->seed_start, ng, &sb,
+                                  &p->local_iterations);
+  /* the statistics of this "relaxation": local Newton iterations only */
+  {
+    memset(&p->last_stats, 0, sizeof p->last_stats);
+    p->last_stats.struct_size = sizeof p->last_stats;
+    p->last_stats.short_bond = sb;
+    p->last_stats.iterations = (int)(p->local_iterations - it0);
+  }
+  p->t_solver += vx__now() - t0;
+  return st;
+}
+
+/* A quasistatic sub-step between global force balances: the box moved
+ * affinely, the patches relax, topology rounds as in vx__substep with
+ * local relaxations after each. */
+static vx_status vx__local_substep(vx_protocol *p)
+{
+  vx_status st;
+  int round;
+  if ((st = vx__local_relax_patches(p)) != VX_OK) return st;
+  if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
+  if (!p->opt.topology) return VX_OK;
+  for (round = 0; round < p->opt.max_topology_rounds; round++) {
+    int changed = 0;
+    if ((st = vx__topology_round(p, &changed)) != VX_OK) return st;
+    if (!changed) return VX_OK;
+    if ((st = vx__local_relax_patches(p)) != VX_OK) return st;
+    if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
+  }
+  return vx__fail(VX_ERR_NOT_CONVERGED, "topology changes did not settle in %d rounds at t = %g",
+                  p->opt.max_topology_rounds, p->time);
+}
+
 /* One sub-step of length dt ending at t_end: box, force balance, topology
  * rounds. The state it leaves, and everything observers and the event log
  * see in it, belongs to t_end. */
@@ -548,6 +686,13 @@ static vx_status vx__substep(vx_protocol *p, double dt, double t_end)
   if (st != VX_OK) return st;
   if (p->opt.dynamics == VX_DYNAMICS_OVERDAMPED) return vx__overdamped_substep(p, dt, t_end);
   p->time = t_end;
+  /* between global force balances (a retried step balances globally) */
+  if (p->opt.global_interval > 1 && p->last_substeps == 1 &&
+      (p->step + 1) % p->opt.global_interval != 0) {
+    p->balanced = 0;
+    return vx__local_substep(p);
+  }
+  p->balanced = 1;
   st = vx__relax(p);
   /* a relaxation that fails because a bond collapses is resolved by the
    * T1 merge below; anything else is a failure of this sub-step */

@@ -54,6 +54,14 @@ struct vx_protocol {
 
   vx_network *snapshot; /* last balanced state, for sub-stepping */
 
+  /* steps between global force balances (global_interval): the seed
+   * vertices of the local patches (groups in seeds[start[k] .. start[k+1])) */
+  int balanced; /* the last step ended with a global force balance */
+  int *seeds;
+  size_t *seed_start;
+  size_t cap_seeds, cap_groups;
+  long local_iterations;
+
   /* wall time split [s] */
   double t_tensions, t_box, t_solver, t_topology, t_observers;
   double topology_clock; /* start of the running topology interval */

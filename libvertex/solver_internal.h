@@ -10,6 +10,7 @@
 #include "energy.h"
 #include "precond.h"
 #include "local.h"
+#include "solver_patches.h"
 
 struct vx_solver {
   vx_solver_options opt;

@@ -1590,7 +1590,8 @@ static vx_status vx__pass_run(vx__pass *ps, const vx_topology_options *o, const 
 static vx_status vx__topology_pass(vx_network *net, const vx_topology_options *opts,
                                    const vx_random *random, double time,
                                    vx_topology_class_fn on_class, void *ctx,
-                                   vx_event_counts *counts, int *changed, const char *fn)
+                                   vx_event_counts *counts, int *changed, const char *fn,
+                                   int check)
 {
   vx_topology_options o;
   vx__pass ps;
@@ -1611,7 +1612,7 @@ static vx_status vx__topology_pass(vx_network *net, const vx_topology_options *o
                     "%d, a_min = %g) but the random source has %s",
                     fn, o.delta_lambda, o.constant_cell_number, o.a_min,
                     have_normal ? "no uniform callback" : "no callback");
-  if ((st = vx__network_check(net)) != VX_OK) return st;
+  if (check && (st = vx__network_check(net)) != VX_OK) return st;
   if (!vx__pass_needed(net, &o)) return VX_OK;
   memset(&ps, 0, sizeof ps);
   ps.net = net;
@@ -1635,7 +1636,7 @@ vx_status vx_topology_apply(vx_network *net, const vx_topology_options *opts,
   r.gaussian = NULL;
   r.ctx = ctx;
   return vx__topology_pass(net, opts, &r, time, NULL, NULL, counts, changed,
-                           "vx_topology_apply");
+                           "vx_topology_apply", 1);
 }
 
 vx_status vx_topology_pass(vx_network *net, const vx_topology_options *opts,
@@ -1643,7 +1644,7 @@ vx_status vx_topology_pass(vx_network *net, const vx_topology_options *opts,
                            void *ctx, vx_event_counts *counts, int *changed)
 {
   return vx__topology_pass(net, opts, random, time, on_class, ctx, counts, changed,
-                           "vx_topology_pass");
+                           "vx_topology_pass", 1);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1809,4 +1810,13 @@ vx_status vx_network_event(const vx_network *net, size_t i, vx_event *ev)
 void vx_network_clear_events(vx_network *net)
 {
   if (net) net->log.n_events = 0;
+}
+
+vx_status vx__topology_pass_trusted(vx_network *net, const vx_topology_options *opts,
+                                    const vx_random *random, double time,
+                                    vx_topology_class_fn on_class, void *ctx,
+                                    vx_event_counts *counts, int *changed)
+{
+  return vx__topology_pass(net, opts, random, time, on_class, ctx, counts, changed,
+                           "vx_topology_pass", 0);
 }

@@ -750,8 +750,180 @@ static void test_ou_step(void)
   vx_network_destroy(net);
 }
 
+/* Issue 18: the whole network is balanced every global_interval steps; in
+ * between only the patches around short bonds and small cells relax, and
+ * observables say which kind of step they see. The T1s still happen, a
+ * checkpoint taken between two global steps resumes bitwise, and every
+ * balanced step ends below the force tolerance. */
+typedef struct {
+  long steps, balanced, wrong;
+  int K;
+  double fmax_balanced;
+} balance_log;
+
+static vx_status balance_observer(void *ctx, const vx_network *net, vx_phase phase,
+                                  const vx_observables *o)
+{
+  balance_log *b = ctx;
+  if (phase != VX_PHASE_STEP_END) return VX_OK;
+  b->steps++;
+  if (o->balanced) {
+    double f = vx_network_max_force(net);
+    b->balanced++;
+    if (f > b->fmax_balanced) b->fmax_balanced = f;
+  }
+  if (o->balanced != (o->step % b->K == 0)) b->wrong++;
+  return VX_OK;
+}
+
+static void test_global_interval(void)
+{
+  vx_network *n1, *n2 = NULL;
+  vx_protocol *p1, *p2 = NULL;
+  vx_protocol_options o;
+  vx_event_counts c1, c2;
+  balance_log log;
+  vx_network_create_hexagonal(&n1, 8, 8, NULL);
+  vx_protocol_options_init(&o);
+  o.seed = 21;
+  o.global_interval = 5;
+  o.solver.force_tolerance = 1e-10;
+  VXT_STATUS(vx_protocol_create(&p1, n1, &o), VX_OK, "protocol with global_interval 5");
+  memset(&log, 0, sizeof log);
+  log.K = 5;
+  vx_protocol_set_observer(p1, balance_observer, &log);
+  VXT_STATUS(vx_protocol_advance(p1, 3.02), VX_OK, "3 tau between global balances");
+  vx_protocol_counts(p1, &c1);
+  VXT_CHECK(c1.merges > 0 && c1.t1 + c1.t1_reverted > 0, "T1s happen (%zu merges, %zu T1)",
+            c1.merges, c1.t1);
+  VXT_CHECK(log.wrong == 0 && log.balanced == log.steps / 5,
+            "balanced exactly every 5th step (%ld of %ld, %ld wrong)", log.balanced, log.steps,
+            log.wrong);
+  /* the solver's tolerance is met at every balanced step (the stop at a
+   * short bond ends relaxations early only before a topology round) */
+  VXT_CHECK(log.fmax_balanced < 1e-9, "max force at balanced steps %.2e", log.fmax_balanced);
+  vx_protocol_set_observer(p1, NULL, NULL);
+  /* step 302: between two global balances */
+  VXT_STATUS(vx_protocol_save(p1, "proto_global.ckpt"), VX_OK, "save between global steps");
+  VXT_STATUS(vx_protocol_advance(p1, 1.0), VX_OK, "continue 1 tau");
+  vx_protocol_counts(p1, &c1);
+  VXT_STATUS(vx_protocol_load(&p2, &n2, "proto_global.ckpt"), VX_OK, "load");
+  if (p2) {
+    vx_protocol_options q;
+    vx_protocol_options_init(&q);
+    vx_protocol_get_options(p2, &q);
+    VXT_CHECK(q.global_interval == 5, "the checkpoint keeps global_interval (%d)",
+              q.global_interval);
+    VXT_STATUS(vx_protocol_advance(p2, 1.0), VX_OK, "resume 1 tau");
+    vx_protocol_counts(p2, &c2);
+    VXT_CHECK(same_state(n1, n2) && memcmp(&c1, &c2, sizeof c1) == 0,
+              "global_interval 5: resumed run bitwise equal to the uninterrupted one");
+  }
+  VXT_STATUS(vx_network_check(n1), VX_OK, "network valid");
+  remove("proto_global.ckpt");
+  vx_protocol_destroy(p2);
+  vx_network_destroy(n2);
+  vx_protocol_destroy(p1);
+  vx_network_destroy(n1);
+}
+
+/* The paper's settings, the validation of the 0.3 options, and a caller
+ * compiled with the 0.2 layout (ending before global_interval). */
+static void test_options_0_3(void)
+{
+  vx_protocol_options o, d;
+  vx_network *net;
+  vx_protocol *p = NULL;
+  vx_protocol_options_init_paper(&o);
+  vx_protocol_options_init(&d);
+  VXT_CHECK(o.dt == 0.01 && o.solver.force_tolerance == 1e-10 && o.global_interval == 1,
+            "init_paper: dt %g, tolerance %g, global_interval %d", o.dt,
+            o.solver.force_tolerance, o.global_interval);
+  VXT_CHECK(o.delta_lambda == d.delta_lambda && o.topo.l_t1 == d.topo.l_t1 &&
+                o.local_bond_length == d.local_bond_length,
+            "init_paper keeps the other defaults");
+  vx_network_create_hexagonal(&net, 4, 4, NULL);
+  {
+    struct {
+      const char *what;
+      int K, st;
+      double lb, la;
+    } bad[] = {{"global_interval 0", 0, 0, 0.1, 0.1},
+               {"local_bond_length 0", 5, 0, 0, 0.1},
+               {"local_bond_length NaN", 5, 0, NAN, 0.1},
+               {"local_cell_area -1", 5, 0, 0.1, -1},
+               {"stationary_tensions 2", 5, 2, 0.1, 0.1}};
+    size_t i;
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+      vx_protocol_options_init(&o);
+      o.global_interval = bad[i].K;
+      o.stationary_tensions = bad[i].st;
+      o.local_bond_length = bad[i].lb;
+      o.local_cell_area = bad[i].la;
+      VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG, bad[i].what);
+      VXT_CHECK(p == NULL, "%s: no protocol", bad[i].what);
+    }
+  }
+  /* 0.2 layout: the 0.3 fields beyond it are not read */
+  vx_protocol_options_init(&o);
+  o.struct_size = offsetof(vx_protocol_options, global_interval);
+  o.global_interval = -3; /* garbage beyond the 0.2 size */
+  o.local_bond_length = -1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "0.2 layout accepted");
+  if (p) {
+    vx_protocol_options q;
+    memset(&q, 0x5a, sizeof q);
+    q.struct_size = offsetof(vx_protocol_options, global_interval);
+    VXT_STATUS(vx_protocol_get_options(p, &q), VX_OK, "get_options with the 0.2 layout");
+    VXT_CHECK(((unsigned char *)&q.global_interval)[0] == 0x5a,
+              "get_options writes nothing beyond the 0.2 layout");
+    vx_protocol_options_init(&q);
+    vx_protocol_get_options(p, &q);
+    VXT_CHECK(q.global_interval == d.global_interval && q.local_bond_length == d.local_bond_length,
+              "0.2 layout: the 0.3 fields take their defaults");
+    VXT_STATUS(vx_protocol_step(p), VX_OK, "0.2 layout: a step");
+  }
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
+/* stationary_tensions draws every tension from N(lambda0, delta_lambda^2):
+ * on 1200 bonds the mean is within 5 SE (delta_lambda / sqrt(n)) of
+ * lambda0 and the standard deviation within 5 SE (~delta_lambda /
+ * sqrt(2 n)) of delta_lambda; without it the tensions are kept. */
+static void test_stationary_tensions(void)
+{
+  vx_network *net;
+  vx_protocol *p = NULL;
+  vx_protocol_options o;
+  size_t nb, b;
+  double m = 0, v = 0, dl = 0.06, l0 = 0.12;
+  vx_network_create_hexagonal(&net, 20, 20, NULL);
+  nb = vx_network_bond_count(net);
+  vx_protocol_options_init(&o);
+  o.stationary_tensions = 1;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol with stationary tensions");
+  for (b = 0; b < nb; b++) m += vx_network_tension(net, b);
+  m /= (double)nb;
+  for (b = 0; b < nb; b++) v += (vx_network_tension(net, b) - m) * (vx_network_tension(net, b) - m);
+  v = sqrt(v / (double)(nb - 1));
+  VXT_NEAR(m, l0, 5 * dl / sqrt((double)nb), "mean tension after the stationary draw");
+  VXT_NEAR(v, dl, 5 * dl / sqrt(2.0 * (double)nb), "its standard deviation");
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+  vx_network_create_hexagonal(&net, 4, 4, NULL);
+  vx_protocol_options_init(&o);
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol without");
+  VXT_CHECK(vx_network_tension(net, 3) == l0, "tensions kept (%.17g)", vx_network_tension(net, 3));
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
 int main(void)
 {
+  test_options_0_3();
+  test_stationary_tensions();
+  test_global_interval();
   test_options_0_1();
   test_checkpoint_stop_bond_length();
   test_substep_time();

@@ -69,6 +69,11 @@ typedef struct vx_protocol_options {
   vx_dynamics dynamics;      /**< VX_DYNAMICS_QUASISTATIC (default) or VX_DYNAMICS_OVERDAMPED; the solver options are unused with the latter. */
   double friction;           /**< Overdamped dynamics: vertex friction xi [K A0 tau_Lambda] (a force K A0^{3/2} moves a vertex by sqrt(A0) in xi/(K A0) tau_Lambda). Default 1e-3: cell-scale relaxation takes ~xi/(K A0) = 10^-3 tau_Lambda, close to the quasistatic limit. Must be finite and > 0. */
   double integrator_dt;      /**< Overdamped dynamics: largest explicit Euler step h [tau_Lambda] (each step dt is split into equal steps <= h). Default 0, meaning 0.1 xi/(K A0) (= 1e-4 at the default friction), a factor ~2.5 below the measured stability limit h ~ 0.25 xi/(K A0) of Table I networks; above the limit the integration blows up and the step fails with VX_ERR_NUMERIC. Must be finite and >= 0. */
+  /* since 0.3 */
+  int global_interval;       /**< Quasistatic dynamics: the whole network is brought to force balance every this many steps (K). In the K - 1 steps between, the tensions, the box and the topology change at every step as usual, but only the patches around short bonds and small cells (local_bond_length, local_cell_area: where T1s and extrusions happen) are relaxed, each with the rest of the network held at its last positions; the state those steps end in is balanced in the patches, not globally (vx_observables::balanced is 0). 1 = every step, the paper's method (vx_protocol_options_init_paper()). Default: see vx_protocol_options_init() and docs/performance.md. Must be >= 1. @since 0.3 */
+  double local_bond_length;  /**< Between global force balances (global_interval > 1): the two ends of every bond shorter than this, with one ring of cells around them, are relaxed at every step [sqrt(A0)]. Default 0.1 (10 l_T1; a 30x30 network at the paper's noise has ~10-15 such bonds). Must be finite and > 0. @since 0.3 */
+  double local_cell_area;    /**< Between global force balances: the vertices of every cell smaller than this are relaxed at every step [A0] (the extrusion candidates). Default 0.1 (5 a_min). Must be finite and >= 0. @since 0.3 */
+  int stationary_tensions;   /**< 1: vx_protocol_create() draws every bond tension from the stationary OU distribution N(lambda0, delta_lambda^2) (with the protocol's generator, bonds in index order), so that a run needs no warm-up for the tensions; 0 (default): the network's tensions are kept. Not applied by vx_protocol_load(). @since 0.3 */
 } vx_protocol_options;
 
 /**
@@ -90,11 +95,14 @@ typedef struct vx_observables {
   vx_relax_stats solver;   /**< Statistics of the last force balance. */
   int substeps;         /**< Sub-steps of the current attempt of the step (within a step), or of the last step (1 = none). */
   int relaxations;      /**< Force balances so far in the current attempt of the step, or in the last step (1 + topology rounds). */
-  /* since 0.3 (vx_network_mean_shape()) */
+  /* since 0.3 (vx_network_mean_shape()); filled at VX_PHASE_START, at
+   * VX_PHASE_STEP_END and by vx_protocol_observables(), 0 in the other phases
+   * (they cost O(N) per notification) */
   double mean_area;        /**< Mean cell area sum A / N = det h / N [A0]. @since 0.3 */
   double mean_perimeter;   /**< Mean cell perimeter [sqrt(A0)]. @since 0.3 */
   double mean_shape_index; /**< Mean over cells of the shape index P / sqrt(A) (unweighted). @since 0.3 */
   vx_nematic mean_cell_elongation; /**< Area-weighted mean of the cell elongations vx_network_cell_elongation(): the subcellular triangulation's mean elongation Q. @since 0.3 */
+  int balanced;         /**< 1 if the whole network was brought to force balance in the last step (every step unless vx_protocol_options::global_interval > 1), 0 if only its patches around short bonds and small cells were. @since 0.3 */
 } vx_observables;
 
 /**
@@ -139,6 +147,17 @@ typedef vx_status (*vx_schedule_fn)(void *ctx, double t, vx_box_mode *mode, doub
  * @since 0.1
  */
 VX_API void vx_protocol_options_init(vx_protocol_options *opts);
+
+/**
+ * @brief Fill @p opts with the paper's method: the documented defaults of
+ *        vx_protocol_options_init() except a fixed step dt = 0.01, the
+ *        force tolerance 1e-10 and a force balance of the whole network at
+ *        every step (global_interval = 1). The reference of the speed
+ *        against accuracy chart (docs/performance.md).
+ * @param[out] opts Options; NULL is ignored.
+ * @since 0.3
+ */
+VX_API void vx_protocol_options_init_paper(vx_protocol_options *opts);
 
 /**
  * @brief Create a protocol on a force-balanced network.
