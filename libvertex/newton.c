@@ -38,6 +38,8 @@
 #define VX_NEWTON_LOCAL_RINGS 1
 #define VX_NEWTON_LOCAL_ITER 10
 #define VX_NEWTON_LOCAL_PASSES 3
+/* a predictor step that inverts a cell is halved at most this often */
+#define VX_NEWTON_PREDICT_HALVINGS 6
 #define VX_NEWTON_LOCAL_TOTAL 12
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
@@ -503,6 +505,44 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
     return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
                            fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, 0, &sb, moved);
   }
+}
+
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
+{
+  size_t n = 2 * net->nv, nv = net->nv, i;
+  double *g = s->g, *p = s->p, *x = net->pos, *x0 = s->x0, alpha, lmean, pmax = 0;
+  int k, rebuild = 0, positive = 0;
+  vx_status st;
+  *moved = 0;
+  if (n == 0 || !s->opt.lagged_factor || !s->pc.valid) return VX_OK;
+  if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
+  /* the slots of the vertices now (no captures: a predictor needs the
+   * lagged factor only approximately) */
+  if ((st = vx__pc_remap(&s->pc, net, vx__topology_hash(net), &rebuild)) != VX_OK) return st;
+  if (rebuild) return VX_OK;
+  vx__energy_gradient(net, g);
+  for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
+  vx__remove_mean(nv, s->gtmp);
+  if ((st = vx__pc_apply(&s->pc, &s->cm, s->gtmp, p)) != VX_OK) return st;
+  vx__remove_mean(nv, p);
+  lmean = vx__mean_bond(net);
+  for (i = 0; i < nv; i++) {
+    double d = sqrt(p[2 * i] * p[2 * i] + p[2 * i + 1] * p[2 * i + 1]);
+    if (d > pmax) pmax = d;
+  }
+  alpha = pmax > VX_NEWTON_STEP_CAP * lmean ? VX_NEWTON_STEP_CAP * lmean / pmax : 1;
+  memcpy(x0, x, n * sizeof(double));
+  for (k = 0; k < VX_NEWTON_PREDICT_HALVINGS; k++, alpha *= 0.5) {
+    for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
+    vx__energy_checked(net, &positive);
+    if (positive) break;
+  }
+  if (!positive) {
+    memcpy(x, x0, n * sizeof(double));
+    return VX_OK;
+  }
+  *moved = 1;
+  return VX_OK;
 }
 
 vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *seeds,

@@ -258,6 +258,7 @@ vx_status vx__pc_reset(vx_precond *pc, cholmod_common *cm, cholmod_factor *L,
   }
   pc->hash = hash;
   pc->base_hash = hash;
+  pc->map_hash = 0;
   pc->valid = 1;
   return VX_OK;
 }
@@ -782,6 +783,26 @@ done:
   return st;
 }
 
+vx_status vx__pc_remap(vx_precond *pc, const vx_network *net, unsigned long long h,
+                       int *rebuild)
+{
+  vx_status st;
+  *rebuild = 0;
+  if (!pc->valid) {
+    *rebuild = 1;
+    return VX_OK;
+  }
+  {
+    if (pc->nv == net->nv && (pc->hash == h || pc->map_hash == h)) return VX_OK;
+    if ((st = vx__pc_map(pc, net, rebuild)) != VX_OK || *rebuild) {
+      pc->valid = 0;
+      return st;
+    }
+    pc->map_hash = h;
+  }
+  return VX_OK;
+}
+
 vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, double *out)
 {
   size_t ns = pc->ns, v, k, c;
@@ -850,8 +871,8 @@ vx_status vx__pc_print(FILE *f, const vx_precond *pc)
     fprintf(f, "precond 0\n");
     return VX_OK;
   }
-  fprintf(f, "precond 1 %zu %zu %a %llu %llu %zu %zu\n", pc->nslot, pc->bnnz, pc->tau0, pc->hash,
-          pc->base_hash, pc->nv, pc->log_n);
+  fprintf(f, "precond 1 %zu %zu %a %llu %llu %llu %zu %zu\n", pc->nslot, pc->bnnz, pc->tau0,
+          pc->hash, pc->base_hash, pc->map_hash, pc->nv, pc->log_n);
   vx__pc_print_ints(f, pc->bcolptr, pc->ns + 1);
   vx__pc_print_ints(f, pc->browind, pc->bnnz);
   vx__pc_print_doubles(f, pc->bval, pc->bnnz);
@@ -932,6 +953,7 @@ vx_status vx__pc_parse(vx_reader *r, vx__pc_saved *sv)
       (st = vx__read_double(r, "base shift", &sv->tau0)) != VX_OK ||
       (st = vx__pc_read_ull(r, "mapped topology", &sv->hash)) != VX_OK ||
       (st = vx__pc_read_ull(r, "base topology", &sv->base_hash)) != VX_OK ||
+      (st = vx__pc_read_ull(r, "remapped topology", &sv->map_hash)) != VX_OK ||
       (st = vx__read_size(r, "mapped vertex count", budget, &sv->nv)) != VX_OK ||
       (st = vx__read_size(r, "capture count", budget, &sv->log_n)) != VX_OK)
     return st;
@@ -1027,6 +1049,7 @@ vx_status vx__pc_restore(vx_precond *pc, cholmod_common *cm, cholmod_factor *L,
     return vx__fail(VX_ERR_FORMAT, "stored preconditioner has a singular capacitance matrix");
   pc->hash = sv->hash;
   pc->base_hash = sv->base_hash;
+  pc->map_hash = sv->map_hash;
   pc->valid = 1;
   return VX_OK;
 }

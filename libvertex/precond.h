@@ -45,6 +45,7 @@ typedef struct vx_precond {
   double tau0;           /* shift of the base factorization */
   unsigned long long hash; /* topology the mapping was made for */
   unsigned long long base_hash; /* topology of the base */
+  unsigned long long map_hash;  /* topology the slot map alone was made for (vx__pc_remap) */
 
   /* base matrix M0 in slot space: full symmetric rows (CSR, both halves) */
   size_t nslot, ns;      /* slots, dofs = 2 nslot */
@@ -114,6 +115,12 @@ vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
                       const vx_hessian_pattern *pat, const double *values,
                       unsigned long long hash, int *rebuild);
 
+/* The slot map alone (no captured rows) for the current network: enough
+ * for an approximate M^-1 (a predictor step). *rebuild = 1 (and the
+ * preconditioner invalid) when there are not enough free slots. */
+vx_status vx__pc_remap(vx_precond *pc, const vx_network *net, unsigned long long hash,
+                       int *rebuild);
+
 /* out = M^-1 in, both 2 nv vectors of the current network. */
 vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, double *out);
 
@@ -123,7 +130,7 @@ typedef struct vx__pc_saved {
   int valid;
   size_t nslot, bnnz, nv, log_n;
   double tau0;
-  unsigned long long hash, base_hash;
+  unsigned long long hash, base_hash, map_hash;
   int *colptr, *rowind, *vslot, *log_dof, *log_col;
   double *val, *slot_pos, *log_val;
   long *slot_vid;

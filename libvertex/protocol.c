@@ -658,7 +658,14 @@ static vx_status vx__local_relax_patches(vx_protocol *p)
 static vx_status vx__local_substep(vx_protocol *p)
 {
   vx_status st;
-  int round;
+  int round, moved;
+  {
+    /* the far field follows the tension and box changes to first order */
+    double t0 = vx__now();
+    st = vx__solver_predict(p->solver, p->net, &moved);
+    p->t_solver += vx__now() - t0;
+    if (st != VX_OK) return st;
+  }
   if ((st = vx__local_relax_patches(p)) != VX_OK) return st;
   if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
   if (!p->opt.topology) return VX_OK;

@@ -18,4 +18,11 @@ vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *see
                                    const size_t *start, size_t ngroups, long *short_bond,
                                    long *iterations);
 
+/* One linear step of the whole network with the solver's lagged factor:
+ * R <- R - M^-1 g (M the preconditioner, g the gradient), capped and
+ * halved until no cell inverts; nothing when there is no factor. For the
+ * steps between global force balances: the far field follows the tension
+ * changes to first order. *moved = 1 if the positions changed. */
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved);
+
 #endif
