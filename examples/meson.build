@@ -28,6 +28,7 @@ fig_programs = {
   'fig7': ['fig7.c', 'active.c'],
   'fig9': ['fig9.c', 'active.c'],
   'speed': ['speed.c'],
+  'speed_noise': ['speed_noise.c'],
 }
 fig_built = []
 if fs.exists('figcommon.c')

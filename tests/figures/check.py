@@ -613,8 +613,84 @@ def check_fig6(out, tables, log):
     return e + _ps_check_model("fig6", tables, ("fig6_v0.05.tsv", "fig6_v0.2.tsv"))
 
 
+
+# ---------------------------------------------------------- speed_noise ---
+
+SPEED_NOISE_COLUMNS = [
+    "variant", "box", "observable", "unit", "mean", "se", "rel_se", "se_runs", "tau_int",
+    "n_runs", "tau_total", "dev_ref", "rel_dev", "rel_dev_se", "cpu_per_tau", "cpu_ratio",
+    "se_ok", "tau_for_target", "half_diff"]
+SPEED_NOISE_REPORTED = {
+    "fixed": {"Q_norm", "Sigma_norm", "T1_rate", "shape_index"},
+    "shear": {"Q_norm", "Q_xy", "Sigma_xy", "T1_rate", "shape_index"}}
+
+
+def check_speed_noise(out, tables, log):
+    """examples/speed_noise: the three tables with the expected columns, a
+    row for every variant, box and reported observable with finite numbers
+    (rel_se and what depends on it may be NA only where the mean is 0: no
+    T1 at all in a tiny run), the reference's own deviation 0 and CPU ratio
+    1, every run finished. Timings are not checked (shared machines)."""
+    e = []
+    for f in ("speed_noise.tsv", "speed_noise_runs.tsv", "speed_noise_cost.tsv"):
+        if f not in tables:
+            e.append("speed_noise: %s missing" % f)
+    if e:
+        return e
+    t = tables["speed_noise.tsv"]
+    cols = [c.split("[")[0] for c in t.columns]
+    if cols != SPEED_NOISE_COLUMNS:
+        return ["speed_noise: speed_noise.tsv columns %s, expected %s" % (cols, SPEED_NOISE_COLUMNS)]
+    variants = []
+    seen = {}
+    for r in t.rows:
+        row = _rowdict(t, r)
+        v, box, obs = row["variant"], row["box"], row["observable"]
+        if v not in variants:
+            variants.append(v)
+        seen.setdefault((v, box), set()).add(obs)
+        where = "speed_noise.tsv %s %s %s" % (v, box, obs)
+        for c in ("mean", "se", "n_runs", "tau_total", "dev_ref", "rel_dev", "cpu_per_tau",
+                  "cpu_ratio", "se_ok"):
+            if not is_number(row[c]) or not math.isfinite(float(row[c])):
+                e.append("%s: %s = %s is not a finite number" % (where, c, row[c]))
+        if not e and float(row["mean"]) != 0:
+            for c in ("rel_se", "tau_for_target"):
+                if not is_number(row[c]):
+                    e.append("%s: %s = %s is not a number" % (where, c, row[c]))
+        if e:
+            return e
+        if float(row["se"]) < 0 or float(row["cpu_per_tau"]) <= 0 or float(row["n_runs"]) < 2:
+            e.append("%s: se %s, cpu_per_tau %s, n_runs %s" % (where, row["se"],
+                     row["cpu_per_tau"], row["n_runs"]))
+        if v == "reference" and (float(row["dev_ref"]) != 0 or float(row["cpu_ratio"]) != 1):
+            e.append("%s: the reference deviates from itself (%s) or costs %s of itself"
+                     % (where, row["dev_ref"], row["cpu_ratio"]))
+    if not variants or variants[0] != "reference":
+        e.append("speed_noise: the reference is not the first variant: %s" % variants)
+    for v in variants:
+        for box, want in SPEED_NOISE_REPORTED.items():
+            if seen.get((v, box)) != want:
+                e.append("speed_noise: %s %s reports %s, expected %s"
+                         % (v, box, sorted(seen.get((v, box), [])), sorted(want)))
+    runs = tables["speed_noise_runs.tsv"]
+    failed = runs.values("failed")
+    if any(failed):
+        e.append("speed_noise: %d runs failed" % sum(1 for x in failed if x))
+    n_seeds = len({r[runs.col("seed")] for r in runs.rows})
+    if len(runs.rows) != len(variants) * 2 * n_seeds:
+        e.append("speed_noise: %d runs for %d variants, 2 boxes and %d seeds"
+                 % (len(runs.rows), len(variants), n_seeds))
+    cost = tables["speed_noise_cost.tsv"]
+    if len(cost.rows) != 2 * len(variants) or not all(x > 0 for x in cost.values("cpu_per_tau")):
+        e.append("speed_noise: cost table rows %d, cpu_per_tau %s"
+                 % (len(cost.rows), cost.values("cpu_per_tau")))
+    return e
+
+
 CHECKS = {
     "speed": check_speed,
+    "speed_noise": check_speed_noise,
     "fig1": check_fig1,
     "fig2": check_fig2,
     "fig5": check_fig5,
@@ -626,10 +702,24 @@ CHECKS = {
 }
 
 # PNG files a program writes, when not just NAME.png.
-PNGS = {"speed": ["speed_relax.png", "speed_relax_disordered.png", "speed_accuracy.png", "speed_scaling.png"]}
+PNGS = {"speed": ["speed_relax.png", "speed_relax_disordered.png", "speed_accuracy.png", "speed_scaling.png"],
+        "speed_noise": ["speed_noise.png", "speed_noise_rel.png"]}
 
 # Programs rerun by smoke.py on the same output directory (resume check).
-RERUN = {"fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig9"}
+RERUN = {"fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig9", "speed_noise"}
+
+# Columns that measure time, per program and file: a realization that is
+# recomputed (the third run of a RERUN program) reproduces every other
+# number bitwise, but not these. The second run, which loads every
+# realization from disk, must reproduce them too.
+VOLATILE = {
+    "speed_noise": {
+        "speed_noise.tsv": ["cpu_per_tau", "cpu_ratio"],
+        "speed_noise_runs.tsv": ["cpu", "wall", "cpu_transient"],
+        "speed_noise_cost.tsv": ["cpu_per_tau", "cpu_ratio", "wall_per_tau", "ms_per_step",
+                                 "solver_share", "topology_share", "observer_share"],
+    },
+}
 
 
 def load_tables(out):
@@ -657,8 +747,16 @@ def check_outputs(name, out, log):
     return errors
 
 
-def data_rows(out):
-    return {n: t.rows for n, t in load_tables(out).items()}
+def data_rows(out, volatile=None):
+    """The data rows of every TSV in out; with volatile (a VOLATILE entry),
+    the values of those columns are blanked."""
+    rows = {}
+    for n, t in load_tables(out).items():
+        drop = set()
+        for c in (volatile or {}).get(n, []):
+            drop.add(t.col(c))
+        rows[n] = [[("" if i in drop else v) for i, v in enumerate(r)] for r in t.rows]
+    return rows
 
 
 def check_rerun(name, first, second, log):

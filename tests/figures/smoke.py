@@ -11,7 +11,8 @@ an unknown option (exit 1) and the option values listed for it in
 BAD_VALUES (exit 1, an error message naming the option, nothing written
 to the output directory). A RERUN program is then run a third time after
 one of its result files was truncated: it must notice, recompute that
-realization and again write the same data.
+realization and again write the same data (except the timing columns
+listed in check.VOLATILE: a recomputation cannot reproduce a CPU time).
 Exit status 0 on success, 1 on failure (the directory is then kept and
 named); the program's own output is shown.
 """
@@ -31,6 +32,8 @@ import check  # noqa: E402
 # Option values a program must reject before it computes anything.
 BAD_VALUES = {
     "fig5": [["--n", "5"], ["--dl", "0.45"]],  # odd N; not a row of Table II
+    # no such variant; odd N; a part outside 0..K-1
+    "speed_noise": [["--variants", "nosuch"], ["--n", "5"], ["--part", "2/2"]],
 }
 
 
@@ -77,6 +80,8 @@ def main(argv):
         errors += check.check_outputs(name, out, log)
         if not errors and name in check.RERUN:
             first = check.data_rows(out)
+            # timing columns cannot be reproduced by a recomputation
+            first_fixed = check.data_rows(out, check.VOLATILE.get(name))
             rc, log2 = run(cmd)
             if rc != 0:
                 errors.append("second run of %s exited with status %d" % (name, rc))
@@ -95,7 +100,7 @@ def main(argv):
                     errors.append("third run of %s exited with status %d" % (name, rc))
                 elif "recomputing" not in log3:
                     errors.append("%s did not report the truncated %s" % (name, res[0]))
-                elif check.data_rows(out) != first:
+                elif check.data_rows(out, check.VOLATILE.get(name)) != first_fixed:
                     errors.append("%s: recomputing a realization changed the data" % name)
     if errors:
         for e in errors:
