@@ -61,6 +61,8 @@
 #define SE_TARGET 0.02
 /** Sokal's window constant for the integrated autocorrelation time. */
 #define SOKAL_C 6.0
+/** Longest lag of the stored autocorrelation [tau]. */
+#define ACF_MAX_TAU 30.0
 /** Seconds between progress lines. */
 #define PROGRESS_INTERVAL 10.0
 #define PATH_LEN 4096
@@ -164,6 +166,7 @@ typedef struct {
   int n;                  /* network N x N */
   double prep, ttrans, tmeas, block, sample, rate, dl;
   int nblocks, samples_per_block;
+  int acf_lags;           /* autocorrelation stored up to this lag [samples] */
   int nsel, sel[NVAR];    /* selected variants, reference first */
   int part, nparts;       /* this process's part */
   int procs;              /* --procs K */
@@ -197,13 +200,19 @@ enum {
   R_W_TOPO,      /* wall s in topology */
   R_W_OBS,       /* wall s in observers (the counting observer below) */
   R_MEAN,        /* NOBS run means */
-  R_TAUINT = R_MEAN + NOBS,   /* NOBS integrated autocorrelation times [tau] */
-  R_BLOCKS = R_TAUINT + NOBS  /* NOBS x nblocks block means */
+  R_TAUINT = R_MEAN + NOBS,   /* NOBS integrated autocorrelation times of the run [tau] */
+  R_BLOCKS = R_TAUINT + NOBS  /* NOBS x nblocks block means, then NOBS x (acf_lags + 1)
+                                 autocorrelation coefficients rho(0 .. acf_lags samples) */
 };
+
+static int r_acf(const config *c)
+{
+  return R_BLOCKS + NOBS * c->nblocks;
+}
 
 static int result_size(const config *c)
 {
-  return R_BLOCKS + NOBS * c->nblocks;
+  return r_acf(c) + NOBS * (c->acf_lags + 1);
 }
 
 /* ============================================================= helpers === */
@@ -500,24 +509,37 @@ static int sample_state(vx_analyser *an, const vx_network *net, double *x)
   return 0;
 }
 
-/* Integrated autocorrelation time of x[0..n) in samples, Sokal's
- * self-consistent window M >= SOKAL_C tau_int; tau_int = 1/2 + sum rho(t),
- * so the SE of the mean of n samples is sd sqrt(2 tau_int / n). */
-static double tau_int(const double *x, int n)
+/* Autocorrelation rho(0 .. L) of x[0..n) (mean of the run subtracted,
+ * the standard biased estimator: sums over n - lag terms divided by n);
+ * rho = 1, 0, 0, ... for a constant series. */
+static void autocorr(const double *x, int n, int L, double *rho)
 {
-  double m = 0, c0 = 0, t = 0.5;
+  double m = 0, c0 = 0;
   int i, lag;
-  if (n < 4) return NAN;
   for (i = 0; i < n; i++) m += x[i];
   m /= n;
   for (i = 0; i < n; i++) c0 += (x[i] - m) * (x[i] - m);
-  c0 /= n;
-  if (!(c0 > 0)) return 0.5;
-  for (lag = 1; lag < n / 2; lag++) {
+  for (lag = 0; lag <= L; lag++) {
     double cl = 0;
+    if (!(c0 > 0)) {
+      rho[lag] = lag == 0;
+      continue;
+    }
     for (i = 0; i + lag < n; i++) cl += (x[i] - m) * (x[i + lag] - m);
-    cl /= n;
-    t += cl / c0;
+    rho[lag] = cl / c0;
+  }
+}
+
+/* Integrated autocorrelation time [samples] from rho(0 .. L): tau_int =
+ * 1/2 + sum_{t=1}^{M} rho(t) with Sokal's self-consistent window, the
+ * smallest M >= SOKAL_C tau_int (or L); the SE of the mean of n samples is
+ * then sd sqrt(2 tau_int / n). */
+static double sokal(const double *rho, int L)
+{
+  double t = 0.5;
+  int lag;
+  for (lag = 1; lag <= L; lag++) {
+    t += rho[lag];
     if (lag >= SOKAL_C * t) break;
   }
   return t;
@@ -650,7 +672,8 @@ static int run_one(const config *c, const variant *v, int box, unsigned long see
     int b;
     for (k = 0; k < ns; k++) sum += s[k];
     r[R_MEAN + j] = sum / ns;
-    r[R_TAUINT + j] = tau_int(s, ns) * c->sample;
+    autocorr(s, ns, c->acf_lags, r + r_acf(c) + j * (c->acf_lags + 1));
+    r[R_TAUINT + j] = sokal(r + r_acf(c) + j * (c->acf_lags + 1), c->acf_lags) * c->sample;
     for (b = 0; b < c->nblocks; b++) {
       double bs = 0;
       for (k = 0; k < c->samples_per_block; k++) bs += s[b * c->samples_per_block + k];
@@ -778,6 +801,7 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
   double *blk = malloc((size_t)c->a.realizations * (size_t)(nb > 0 ? nb : 1) * sizeof *blk);
   double *rm = malloc((size_t)c->a.realizations * sizeof *rm);
   double *d = malloc((size_t)c->a.realizations * sizeof *d);
+  double *acf = malloc((size_t)(c->acf_lags + 1) * sizeof *acf);
   memset(s, 0, sizeof *s);
   for (ri = 0; ri < c->a.realizations; ri++) {
     const double *r = all + ((size_t)(vi * NBOX + box) * (size_t)c->a.realizations + (size_t)ri) *
@@ -805,8 +829,9 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
     s->w_obs += r[R_W_OBS];
   }
   for (j = 0; j < NOBS; j++) {
-    int n = 0, nr = 0;
-    double ti = 0, dm;
+    int n = 0, nr = 0, l;
+    double dm;
+    for (l = 0; l <= c->acf_lags; l++) acf[l] = 0;
     for (ri = 0; ri < c->a.realizations; ri++) {
       const double *r = all +
                         ((size_t)(vi * NBOX + box) * (size_t)c->a.realizations + (size_t)ri) *
@@ -815,7 +840,7 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
       if (r[R_FAILED] != 0) continue;
       for (b = 0; b < nb; b++) blk[n++] = r[R_BLOCKS + j * nb + b];
       rm[nr] = r[R_MEAN + j];
-      ti += r[R_TAUINT + j];
+      for (l = 0; l <= c->acf_lags; l++) acf[l] += r[r_acf(c) + j * (c->acf_lags + 1) + l];
       /* first half of the window against the second: a transient left in
        * the window shows as a difference */
       for (b = 0; b < h; b++) first += r[R_BLOCKS + j * nb + b] / h;
@@ -825,7 +850,11 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
     }
     mean_se(blk, n, &s->mean[j], &s->se[j]);
     mean_se(rm, nr, &dm, &s->se_runs[j]);
-    s->tauint[j] = nr > 0 ? ti / nr : NAN;
+    /* the run-averaged autocorrelation: one run's is too noisy for the
+     * window to find the slow tail (measured: Q_xy under shear at 12x12
+     * has rho(10 tau) ~ 0.1) */
+    for (l = 0; l <= c->acf_lags; l++) acf[l] /= nr > 0 ? nr : 1;
+    s->tauint[j] = nr > 0 ? sokal(acf, c->acf_lags) * c->sample : NAN;
     if (h > 0) {
       mean_se(d, nr, &s->half_diff[j], &s->half_se[j]);
     } else {
@@ -835,6 +864,7 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
   free(blk);
   free(rm);
   free(d);
+  free(acf);
 }
 
 static int write_outputs(const config *c, const double *all)
@@ -943,8 +973,11 @@ static int write_outputs(const config *c, const double *all)
                 c->prep, c->ttrans, c->tmeas, c->sample);
   fig_tsv_param(t, "statistics", "mean over runs; se from the pooled block means (blocks of %g "
                 "tau, %d per run); se_runs from the spread of the run means; tau_int = "
-                "integrated autocorrelation time (Sokal window %g) averaged over runs; "
-                "dev_ref = (mean - mean_ref) / sqrt(se^2 + se_ref^2)", c->block, c->nblocks,
+                "integrated autocorrelation time of the samples from the run-averaged "
+                "autocorrelation (lags up to %g tau, Sokal window %g tau_int; blocks should be "
+                ">> 2 tau_int); dev_ref = (mean - mean_ref) / sqrt(se^2 + se_ref^2); half_diff "
+                "= (first half of the window - second half) / its SE over runs (a transient "
+                "left in the window shows here)", c->block, c->nblocks, c->acf_lags * c->sample,
                 SOKAL_C);
   fig_tsv_param(t, "target", "se <= %g of |mean| (se_ok); tau_for_target = tau_total "
                 "(rel_se / %g)^2", SE_TARGET, SE_TARGET);
@@ -1175,7 +1208,7 @@ static double pick(double v, double smoke, double quick, double paper, fig_scale
 
 int main(int argc, char **argv)
 {
-  static const int realizations[3] = {2, 8, 16};
+  static const int realizations[3] = {2, 6, 16};
   config c;
   double n = NAN, prep = NAN, ttrans = NAN, tmeas = NAN, block = NAN, sample = 0.1, rate = 0.01,
          dl = 0.06;
@@ -1185,7 +1218,7 @@ int main(int argc, char **argv)
      &prep},
     {"ttrans", "transient discarded per run [tau] (default 0.5, 5, 5)", &ttrans},
     {"tmeas", "measured window per run [tau] (default 2, 50, 100)", &tmeas},
-    {"block", "block length of the SE [tau], divides tmeas (default 0.5, 5, 10)", &block},
+    {"block", "block length of the SE [tau], divides tmeas (default 0.5, 25, 25)", &block},
     {"sample", "sample interval [tau] (default 0.1); every variant's dt divides it", &sample},
     {"rate", "simple-shear rate V~xy [1/tau] (default 0.01)", &rate},
     {"dl", "tension noise DeltaLambda [K A0^1.5] (default 0.06, DeltaLambda/Lambda0 0.5)", &dl},
@@ -1231,7 +1264,10 @@ int main(int argc, char **argv)
   c.prep = pick(prep, 2, 20, 20, c.a.scale);
   c.ttrans = pick(ttrans, 0.5, 5, 5, c.a.scale);
   c.tmeas = pick(tmeas, 2, 50, 100, c.a.scale);
-  c.block = pick(block, 0.5, 5, 10, c.a.scale);
+  /* Blocks of 25 tau: at 12x12 the block SE of Q_xy under shear grows
+   * up to blocks of ~20 tau (0.00112, 0.00135, 0.00167 for 5, 10, 20 tau
+   * in one 400 tau run; its autocorrelation is still 0.1 at 10 tau) */
+  c.block = pick(block, 0.5, 25, 25, c.a.scale);
   c.sample = sample;
   c.rate = rate;
   c.dl = dl;
@@ -1256,6 +1292,8 @@ int main(int argc, char **argv)
               "number of them\n", c.tmeas, c.block);
       st = -1;
     }
+    c.acf_lags = c.nblocks * c.samples_per_block / 2;
+    if (c.acf_lags > (int)lround(ACF_MAX_TAU / c.sample)) c.acf_lags = (int)lround(ACF_MAX_TAU / c.sample);
   }
   if (st == 0 && select_variants(&c, vlist ? vlist : default_variants[c.a.scale]) != 0) st = -1;
   free(nargv);
