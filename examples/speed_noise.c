@@ -867,6 +867,123 @@ static void summarize(const config *c, const double *all, int vi, int box, summa
   free(acf);
 }
 
+/* ===================================================== dt -> 0 limit === */
+
+/* Weighted least squares y = a + b x (weights 1/s^2); 0, or -1 with fewer
+ * than 3 points or distinct x. */
+static int line_fit(const double *x, const double *y, const double *sd, int n, double *a,
+                    double *b, double *sa, double *sb, double *chi2)
+{
+  double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0, D;
+  int i;
+  if (n < 3) return -1;
+  for (i = 0; i < n; i++) {
+    double w = 1 / (sd[i] * sd[i]);
+    if (!isfinite(w)) return -1;
+    S += w;
+    Sx += w * x[i];
+    Sy += w * y[i];
+    Sxx += w * x[i] * x[i];
+    Sxy += w * x[i] * y[i];
+  }
+  D = S * Sxx - Sx * Sx;
+  if (!(D > 0)) return -1;
+  *a = (Sxx * Sy - Sx * Sxy) / D;
+  *b = (S * Sxy - Sx * Sy) / D;
+  *sa = sqrt(Sxx / D);
+  *sb = sqrt(S / D);
+  *chi2 = 0;
+  for (i = 0; i < n; i++) {
+    double r = (y[i] - *a - *b * x[i]) / sd[i];
+    *chi2 += r * r;
+  }
+  return 0;
+}
+
+/* The variants that differ from the reference only in dt (the option
+ * summary after its "dt=...," field is the reference's): each observable
+ * against dt, fitted by a line, gives the dt -> 0 limit and how far the
+ * reference's dt is from it (issue 18 item 3), over all their dt and over
+ * dt <= 2 dt_ref. A line is the first-order error of a fixed step; the
+ * chi2 says whether it describes the points. */
+static int write_dt_limit(const config *c, const summary *sum)
+{
+  char ref_opts[1024], opts[1024];
+  vx_protocol_options o;
+  double dt[NVAR], dt_ref, x[NVAR], y[NVAR], sd[NVAR];
+  int fam[NVAR], nfam = 0, ndistinct = 0, vi, box, j, k, range;
+  fig_tsv *t;
+  FILE *f;
+  variant_options(c, &variants[c->sel[0]], &o);
+  dt_ref = o.dt;
+  options_summary(&o, ref_opts, sizeof ref_opts);
+  for (vi = 0; vi < c->nsel; vi++) {
+    int dup = 0;
+    variant_options(c, &variants[c->sel[vi]], &o);
+    options_summary(&o, opts, sizeof opts);
+    if (strcmp(strchr(opts, ','), strchr(ref_opts, ',')) != 0) continue;
+    for (k = 0; k < nfam; k++)
+      if (dt[k] == o.dt) dup = 1;
+    if (!dup) ndistinct++;
+    dt[nfam] = o.dt;
+    fam[nfam++] = vi;
+  }
+  if (ndistinct < 3) return 0;
+  t = fig_tsv_open(&c->a, PROG "_dt.tsv", "speed against accuracy with the noise on: the dt -> 0 "
+                   "limit of each observable from the variants that differ from the reference "
+                   "only in dt (weighted line fit y = y0 + slope dt)");
+  f = fig_tsv_file(t);
+  fig_tsv_param(t, "points", "%d variants, %d distinct dt; the reference dt is %g", nfam,
+                ndistinct, dt_ref);
+  fig_tsv_param(t, "bias_ref", "100 slope dt_ref / y0: how far the reference's dt is from the "
+                "dt -> 0 limit [%%], with its SE (from the slope's) and in SE units");
+  fig_tsv_columns(t, "box", "observable", "dt_max[tau]", "n_points[1]", "y0[unit of observable]",
+                  "y0_se[unit of observable]", "slope[unit/tau]", "slope_se[unit/tau]",
+                  "chi2[1]", "dof[1]", "bias_ref[%]", "bias_ref_se[%]", "bias_ref_z[SE]", NULL);
+  printf("# dt -> 0 limit (line fit over the variants that differ from the reference only in "
+         "dt): bias of dt = %g against it\n", dt_ref);
+  for (box = 0; box < NBOX; box++)
+    for (j = 0; j < NOBS; j++) {
+      if (!reported[box][j]) continue;
+      for (range = 0; range < 2; range++) {
+        double dmax = range == 0 ? INFINITY : 2 * dt_ref, a, b, sa, sb, chi2;
+        int n = 0;
+        for (k = 0; k < nfam; k++) {
+          const summary *s = &sum[fam[k] * NBOX + box];
+          if (dt[k] > dmax * (1 + 1e-12) || s->n_runs < 2) continue;
+          x[n] = dt[k];
+          y[n] = s->mean[j];
+          sd[n] = s->se[j];
+          n++;
+        }
+        if (line_fit(x, y, sd, n, &a, &b, &sa, &sb, &chi2) != 0) continue;
+        if (f) {
+          double bias = 100 * b * dt_ref / fabs(a), bias_se = 100 * sb * dt_ref / fabs(a);
+          double xmax = x[0];
+          for (k = 1; k < n; k++)
+            if (x[k] > xmax) xmax = x[k];
+          fprintf(f, "%s\t%s", box_name[box], obs_name[j]);
+          put(f, xmax, "%g");
+          fprintf(f, "\t%d", n);
+          put(f, a, "%.6g");
+          put(f, sa, "%.3g");
+          put(f, b, "%.4g");
+          put(f, sb, "%.3g");
+          put(f, chi2, "%.3g");
+          fprintf(f, "\t%d", n - 2);
+          put(f, bias, "%.3g");
+          put(f, bias_se, "%.3g");
+          put(f, bias / bias_se, "%.3g");
+          fputc('\n', f);
+          printf("#   %-5s %-12s dt <= %-5g: y0 = %.5g +- %.2g, dt = %g is %+.3g%% +- %.2g%% "
+                 "(%+.1f SE) from it, chi2 %.1f / %d\n", box_name[box], obs_name[j], xmax, a, sa,
+                 dt_ref, bias, bias_se, bias / bias_se, chi2, n - 2);
+        }
+      }
+    }
+  return fig_tsv_close(t);
+}
+
 static int write_outputs(const config *c, const double *all)
 {
   summary *sum = calloc((size_t)c->nsel * NBOX, sizeof *sum);
@@ -1078,6 +1195,7 @@ static int write_outputs(const config *c, const double *all)
         printf("# %s %s: %d of %d runs FAILED (left out)\n", variants[c->sel[vi]].name,
                box_name[box], s->n_failed, s->n_failed + s->n_runs);
     }
+  if (write_dt_limit(c, sum) != 0) bad = 1;
   free(sum);
   if (bad) return -1;
   return fig_plot(&c->a, PROG) != 0 ? -1 : 0;
@@ -1208,13 +1326,15 @@ static double pick(double v, double smoke, double quick, double paper, fig_scale
 
 int main(int argc, char **argv)
 {
-  static const int realizations[3] = {2, 6, 16};
+  /* paper: 12 x 100 tau per variant and box, the pilot estimate for
+   * SE <= 2% of every observable at 30x30 (docs/performance.md section 6) */
+  static const int realizations[3] = {2, 6, 12};
   config c;
   double n = NAN, prep = NAN, ttrans = NAN, tmeas = NAN, block = NAN, sample = 0.1, rate = 0.01,
          dl = 0.06;
   const fig_option extra[] = {
     {"n", "network N x N, N even (default 6 smoke, 12 quick, 30 paper)", &n},
-    {"prep", "preparation per seed, fixed box, reference settings [tau] (default 2, 20, 20)",
+    {"prep", "preparation per seed, fixed box, reference settings [tau] (default 2, 20, 50)",
      &prep},
     {"ttrans", "transient discarded per run [tau] (default 0.5, 5, 5)", &ttrans},
     {"tmeas", "measured window per run [tau] (default 2, 50, 100)", &tmeas},
@@ -1261,7 +1381,10 @@ int main(int argc, char **argv)
   }
   n = pick(n, 6, 12, 30, c.a.scale);
   c.n = n >= 4 && n <= 4096 ? (int)n : 0;
-  c.prep = pick(prep, 2, 20, 20, c.a.scale);
+  /* paper: 50 tau, as the paper's preparation (App. A); at quick scale
+   * 20 tau leave the fixed-box |Q| and |Sigma~| still growing slightly
+   * (docs/performance.md section 6) */
+  c.prep = pick(prep, 2, 20, 50, c.a.scale);
   c.ttrans = pick(ttrans, 0.5, 5, 5, c.a.scale);
   c.tmeas = pick(tmeas, 2, 50, 100, c.a.scale);
   /* Blocks of 25 tau: at 12x12 the block SE of Q_xy under shear grows

@@ -36,8 +36,10 @@ set multiplot layout 1,2 title "Speed against accuracy with the noise on: deviat
 do for [b = 1:2] {
   set autoscale y  # stats of one column honours a fixed yrange
   stats tab using ((strcol(2) eq B[b]) ? abs($12) : 1/0) nooutput
-  Y = (STATS_max > 2.5 ? STATS_max * 1.3 : 3.25)
-  set yrange [-Y:Y]
+  Y = (STATS_max > 2.5 ? STATS_max * 1.15 : 3.25)
+  # the band above Y holds the variant labels, one line each
+  set yrange [-Y:Y * 1.7]
+  set ytics -20, 2, Y
   set title BT[b]
   set ylabel "(mean - mean_{ref}) / combined SE"
   if (b == 1) { unset key } else { set key at screen 0.5, screen 0.03 center bottom horizontal maxcols 6 width 2 }
@@ -46,7 +48,7 @@ do for [b = 1:2] {
   set arrow 3 from graph 0, first 0 to graph 1, first 0 nohead lc rgb "#a0a0a0"
   plot for [k = 1:6] tab using ((strcol(2) eq B[b] && strcol(3) eq O[k]) ? $15 * jit(k) : 1/0):12 \
          with points pt P[k] ps 1.6 lc rgb C[k] title T[k], \
-       cost using ((strcol(2) eq B[b]) ? $8 : 1/0):(Y * (0.92 - 0.07 * (int($0 / 2) % 5))):1 \
+       cost using ((strcol(2) eq B[b]) ? $8 : 1/0):(Y * (1.65 - 0.065 * int($0 / 2))):1 \
          with labels font ",9" notitle
 }
 unset multiplot
@@ -57,8 +59,9 @@ set multiplot layout 1,2 title "Relative deviation from the reference, +- one co
 do for [b = 1:2] {
   set autoscale y  # stats of one column honours a fixed yrange
   stats tab using ((strcol(2) eq B[b]) ? abs($13) + $14 : 1/0) nooutput
-  Y = STATS_max * 1.3
-  set yrange [-Y:Y]
+  Y = STATS_max * 1.15
+  set yrange [-Y:Y * 1.7]
+  set ytics autofreq
   set title BT[b]
   set ylabel "(mean - mean_{ref}) / mean_{ref} [%]"
   if (b == 1) { unset key } else { set key at screen 0.5, screen 0.03 center bottom horizontal maxcols 6 width 2 }
@@ -67,7 +70,7 @@ do for [b = 1:2] {
   set arrow 3 from graph 0, first 0 to graph 1, first 0 nohead lc rgb "#a0a0a0"
   plot for [k = 1:6] tab using ((strcol(2) eq B[b] && strcol(3) eq O[k]) ? $15 * jit(k) : 1/0):13:14 \
          with yerrorbars pt P[k] ps 1.3 lc rgb C[k] title T[k], \
-       cost using ((strcol(2) eq B[b]) ? $8 : 1/0):(Y * (0.92 - 0.07 * (int($0 / 2) % 5))):1 \
+       cost using ((strcol(2) eq B[b]) ? $8 : 1/0):(Y * (1.65 - 0.065 * int($0 / 2))):1 \
          with labels font ",9" notitle
 }
 unset multiplot
