@@ -84,8 +84,11 @@ typedef struct {
  * the one place that defines "the paper's method" for this chart. */
 static void v_reference(vx_protocol_options *o)
 {
-  o->dt = 0.01;
-  o->solver.force_tolerance = 1e-10;
+  vx_protocol_options p;
+  vx_protocol_options_init_paper(&p);
+  o->dt = p.dt;
+  o->solver.force_tolerance = p.solver.force_tolerance;
+  o->global_interval = p.global_interval;
 }
 #define V_DT(tag, value)                                                                           \
   static void v_dt##tag(vx_protocol_options *o)                                                    \
@@ -107,6 +110,20 @@ V_DT(1, 0.1)
 V_TOL(8, 1e-8)
 V_TOL(6, 1e-6)
 V_TOL(4, 1e-4)
+/* the whole network balanced every K steps (issue 18), the steps between
+ * relax only the patches around short bonds and small cells */
+#define V_GLOBAL(K, tol, tag)                                                                      \
+  static void v_global##K##tag(vx_protocol_options *o)                                            \
+  {                                                                                                \
+    v_reference(o);                                                                                \
+    o->global_interval = K;                                                                        \
+    o->solver.force_tolerance = tol;                                                               \
+  }
+V_GLOBAL(2, 1e-6, _tol6)
+V_GLOBAL(5, 1e-6, _tol6)
+V_GLOBAL(10, 1e-6, _tol6)
+V_GLOBAL(5, 1e-10, _tol10)
+V_GLOBAL(10, 1e-10, _tol10)
 
 static const variant variants[] = {
   /* the reference: must stay first (deviations are measured against it) */
@@ -126,8 +143,12 @@ static const variant variants[] = {
   {"tol1e-8", "dt 0.01, tolerance 1e-8", v_tol8},
   {"tol1e-6", "dt 0.01, tolerance 1e-6", v_tol6},
   {"tol1e-4", "dt 0.01, tolerance 1e-4", v_tol4},
-  /* ---- new methods of issue 18 (adaptive step, factor updates, ...): add
-   * one line each here, e.g. {"adaptive", "adaptive dt ...", v_adaptive}. */
+  /* ---- global force balance every K steps (issue 18) */
+  {"global2_tol6", "dt 0.01, global balance every 2 steps, tolerance 1e-6", v_global2_tol6},
+  {"global5_tol6", "dt 0.01, global balance every 5 steps, tolerance 1e-6", v_global5_tol6},
+  {"global10_tol6", "dt 0.01, global balance every 10 steps, tolerance 1e-6", v_global10_tol6},
+  {"global5", "dt 0.01, global balance every 5 steps, tolerance 1e-10", v_global5_tol10},
+  {"global10", "dt 0.01, global balance every 10 steps, tolerance 1e-10", v_global10_tol10},
 };
 #define NVAR ((int)(sizeof variants / sizeof variants[0]))
 
@@ -288,12 +309,14 @@ static void options_summary(const vx_protocol_options *o, char *buf, size_t size
 {
   snprintf(buf, size,
            "dt=%.17g,tol=%.17g,method=%d,lagged=%d,pcg=%d,ord=%d,reuse=%d,saddle=%d,maxit=%d,"
-           "depth=%d,rounds=%d,dyn=%d,lt1=%.17g,lnew=%.17g,amin=%.17g,tau=%.17g",
+           "depth=%d,rounds=%d,dyn=%d,lt1=%.17g,lnew=%.17g,amin=%.17g,tau=%.17g,K=%d,lb=%.17g,"
+           "la=%.17g,stat=%d",
            o->dt, o->solver.force_tolerance, (int)o->solver.method, o->solver.lagged_factor,
            o->solver.max_pcg_iterations, (int)o->solver.ordering, o->solver.reuse_ordering,
            o->solver.saddle_check, o->solver.max_iterations, o->max_substep_depth,
            o->max_topology_rounds, (int)o->dynamics, o->topo.l_t1, o->topo.l_new, o->topo.a_min,
-           o->tau);
+           o->tau, o->global_interval, o->local_bond_length, o->local_cell_area,
+           o->stationary_tensions);
 }
 
 static void run_key(const config *c, const variant *v, int box, char *buf, size_t size)

@@ -380,9 +380,12 @@ void vx_protocol_timing(const vx_protocol *p, double *tensions, double *box, dou
   if (observers) *observers = p->t_observers;
 }
 
-static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int shapes)
+/* The observables. The O(N) ones (energy, stress, the shape means) only
+ * where a step's state is reported (full = 1: START, STEP_END and
+ * vx_protocol_observables); in the phases within a step they are NaN
+ * (vertex/protocol.h), which keeps observers of every phase cheap. */
+static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int full)
 {
-  double s[4];
   memset(o, 0, sizeof *o);
   o->time = p->time;
   o->step = p->step;
@@ -391,22 +394,29 @@ static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int shapes)
   o->skew = p->net->h[1];
   o->rho = p->rho;
   o->gamma = p->gamma;
-  o->energy = vx__energy(p->net);
-  vx__stress(p->net, s);
-  o->stress.xx = s[0];
-  o->stress.xy = s[1];
-  o->stress.yx = s[2];
-  o->stress.yy = s[3];
-  o->shear_stress.xx = 0.5 * (s[0] - s[3]);
-  o->shear_stress.xy = 0.5 * (s[1] + s[2]);
   o->counts = p->counts;
   o->solver = p->last_stats;
   o->substeps = p->last_substeps;
   o->relaxations = p->last_relaxations;
-  /* since 0.3 (shape.c): O(N) per cell triangles, so only where a step's
-   * state is reported, not at every phase */
-  if (shapes) vx__shape_observables(p->net, o);
   o->balanced = p->balanced;
+  if (full) {
+    double s[4];
+    o->energy = vx__energy(p->net);
+    vx__stress(p->net, s);
+    o->stress.xx = s[0];
+    o->stress.xy = s[1];
+    o->stress.yx = s[2];
+    o->stress.yy = s[3];
+    o->shear_stress.xx = 0.5 * (s[0] - s[3]);
+    o->shear_stress.xy = 0.5 * (s[1] + s[2]);
+    vx__shape_observables(p->net, o); /* shape.c */
+  } else {
+    o->energy = NAN;
+    o->stress.xx = o->stress.xy = o->stress.yx = o->stress.yy = NAN;
+    o->shear_stress.xx = o->shear_stress.xy = NAN;
+    o->mean_area = o->mean_perimeter = o->mean_shape_index = NAN;
+    o->mean_cell_elongation.xx = o->mean_cell_elongation.xy = NAN;
+  }
 }
 
 vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)

@@ -730,14 +730,19 @@ static void test_shape(void)
   vx_network_destroy(d);
 }
 
-/* The observables carry the means (protocol.c's vx__fill_obs). */
+/* The observables carry the means (protocol.c's vx__fill_obs) where a
+ * step's state is reported (START, STEP_END); within a step they are NaN
+ * (vertex/protocol.h). */
 static vx_status obs_check(void *ctx, const vx_network *net, vx_phase phase,
                            const vx_observables *o)
 {
   int *bad = ctx;
   double a, p, s;
   vx_nematic q;
-  (void)phase;
+  if (phase != VX_PHASE_START && phase != VX_PHASE_STEP_END) {
+    if (!isnan(o->mean_area) || !isnan(o->mean_shape_index)) (*bad)++;
+    return VX_OK;
+  }
   vx_network_mean_shape(net, &a, &p, &s, &q);
   if (a != o->mean_area || p != o->mean_perimeter || s != o->mean_shape_index ||
       q.xx != o->mean_cell_elongation.xx || q.xy != o->mean_cell_elongation.xy)
@@ -758,8 +763,8 @@ static void test_observables(void)
   vx_protocol_set_observer(p, obs_check, bad);
   vx_protocol_advance(p, 0.2);
   VXT_CHECK(bad[0] == 0 && bad[1] > 20,
-            "observer: shape means equal vx_network_mean_shape() at every call (%d calls, %d "
-            "differ)",
+            "observer: shape means equal vx_network_mean_shape() at every step (%d calls, %d "
+            "differ or are not NaN within a step)",
             bad[1], bad[0]);
   vx_protocol_observables(p, &o);
   vx_network_mean_shape(net, NULL, NULL, &s, NULL);

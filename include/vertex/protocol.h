@@ -78,6 +78,13 @@ typedef struct vx_protocol_options {
 
 /**
  * @brief Observables after a step.
+ *
+ * The fields that cost O(N) to compute (energy, stress, shear_stress and the
+ * shape means) are filled at ::VX_PHASE_START, at ::VX_PHASE_STEP_END and by
+ * vx_protocol_observables(); in the phases within a step
+ * (::VX_PHASE_RELAXED, ::VX_PHASE_TOPOLOGY, ::VX_PHASE_RETRY) they are NaN
+ * (since 0.3: observers of those phases read the network or the solver
+ * statistics, and a step between global force balances has several of them).
  * @since 0.1
  */
 typedef struct vx_observables {
@@ -95,9 +102,7 @@ typedef struct vx_observables {
   vx_relax_stats solver;   /**< Statistics of the last force balance. */
   int substeps;         /**< Sub-steps of the current attempt of the step (within a step), or of the last step (1 = none). */
   int relaxations;      /**< Force balances so far in the current attempt of the step, or in the last step (1 + topology rounds). */
-  /* since 0.3 (vx_network_mean_shape()); filled at VX_PHASE_START, at
-   * VX_PHASE_STEP_END and by vx_protocol_observables(), 0 in the other phases
-   * (they cost O(N) per notification) */
+  /* since 0.3 (vx_network_mean_shape()) */
   double mean_area;        /**< Mean cell area sum A / N = det h / N [A0]. @since 0.3 */
   double mean_perimeter;   /**< Mean cell perimeter [sqrt(A0)]. @since 0.3 */
   double mean_shape_index; /**< Mean over cells of the shape index P / sqrt(A) (unweighted). @since 0.3 */

@@ -650,8 +650,14 @@ def check_speed_noise(out, tables, log):
             variants.append(v)
         seen.setdefault((v, box), set()).add(obs)
         where = "speed_noise.tsv %s %s %s" % (v, box, obs)
+        # a deviation is NA where it has no scale: no T1 at all in the
+        # variant and the reference of a tiny run (both means and SEs 0)
+        no_scale = is_number(row["mean"]) and float(row["mean"]) == 0 and \
+            is_number(row["se"]) and float(row["se"]) == 0
         for c in ("mean", "se", "n_runs", "tau_total", "dev_ref", "rel_dev", "cpu_per_tau",
                   "cpu_ratio", "se_ok"):
+            if no_scale and c in ("dev_ref", "rel_dev") and row[c] == "NA":
+                continue
             if not is_number(row[c]) or not math.isfinite(float(row[c])):
                 e.append("%s: %s = %s is not a finite number" % (where, c, row[c]))
         if not e and float(row["mean"]) != 0:
