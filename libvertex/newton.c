@@ -38,6 +38,11 @@
 #define VX_NEWTON_LOCAL_RINGS 1
 #define VX_NEWTON_LOCAL_ITER 10
 #define VX_NEWTON_LOCAL_PASSES 3
+/* Patches between global force balances are relaxed to this max force (or
+ * the solver's tolerance if larger) [K A0^{3/2}]: they only have to place
+ * short bonds well against l_T1 (a force f moves a vertex by ~f / k, here
+ * ~1e-5 against l_T1 = 1e-2); the next global balance converges fully. */
+#define VX_PATCH_TOL 1e-5
 /* a predictor step that inverts a cell is halved at most this often */
 #define VX_NEWTON_PREDICT_HALVINGS 6
 #define VX_NEWTON_LOCAL_TOTAL 12
@@ -558,8 +563,8 @@ vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *see
     vx_status st;
     it0 = s->local.hash == h ? s->local.iterations : 0;
     st = vx__local_relax(&s->local, net, h, seeds + start[k], start[k + 1] - start[k],
-                         VX_NEWTON_LOCAL_RINGS, s->opt.force_tolerance, VX_NEWTON_LOCAL_ITER,
-                         s->opt.stop_bond_length, short_bond, &moved);
+                         VX_NEWTON_LOCAL_RINGS, fmax(s->opt.force_tolerance, VX_PATCH_TOL),
+                         VX_NEWTON_LOCAL_ITER, s->opt.stop_bond_length, short_bond, &moved);
     if (iterations) *iterations += s->local.iterations - it0;
     if (st != VX_OK) return st;
     if (*short_bond >= 0) return VX_OK;
