@@ -720,13 +720,11 @@ static int run_part(config *c)
         vx_protocol_options o;
         const variant *v = &variants[c->sel[vi]];
         unsigned long seed = c->a.seed + (unsigned long)ri;
-        double cpu0;
         variant_options(c, v, &o);
         options_summary(&o, opts, sizeof opts);
         run_key(c, v, box, key, sizeof key);
         if (!c->a.fresh && load_result(c, key, seed, opts, nres, row, 1)) continue;
         snprintf(label, sizeof label, "%s %s seed %lu", v->name, box_name[box], seed);
-        cpu0 = cpu_now();
         if (run_one(c, v, box, seed, row, label, t0, k, todo) != 0 ||
             save_result(c, key, seed, opts, nres, row) != 0) {
           fprintf(stderr, PROG ": error: run %s did not finish (finished runs are kept in %s/runs)\n",
@@ -740,8 +738,9 @@ static int run_part(config *c)
           char eta[32];
           double el = fig_now() - t0;
           format_duration(eta, sizeof eta, el * (todo - k) / k);
-          fprintf(stderr, PROG "%s: run %d/%d done: %s, %s, %.1f s CPU (%.3g s per tau), ETA %s\n",
-                  c->part_label, k, todo, label, row[R_FAILED] != 0 ? "FAILED" : "ok", cpu_now() - cpu0,
+          fprintf(stderr, PROG "%s: run %d/%d done: %s, %s, %.1f s CPU in transient and window "
+                  "(%.3g s per tau in the window), ETA %s\n", c->part_label, k, todo, label,
+                  row[R_FAILED] != 0 ? "FAILED" : "ok", row[R_CPU_TRANS] + row[R_CPU],
                   row[R_FAILED] != 0 ? NAN : row[R_CPU] / row[R_TAU], eta);
         }
       }
