@@ -12,8 +12,8 @@
 #include "vertex/export.h"
 
 #define VX_VERSION_MAJOR 0 /**< API major version. @since 0.1 */
-#define VX_VERSION_MINOR 2 /**< API minor version. @since 0.1 */
-#define VX_VERSION_PATCH 1 /**< API patch version. @since 0.1 */
+#define VX_VERSION_MINOR 3 /**< API minor version. @since 0.1 */
+#define VX_VERSION_PATCH 0 /**< API patch version. @since 0.1 */
 
 /** Version as one comparable integer. @since 0.1 */
 #define VX_VERSION_NUMBER(maj, min, pat) ((maj) * 10000 + (min) * 100 + (pat))
