@@ -11,7 +11,9 @@
  * --in runs any network file (vx_network_read(); e.g. one written by
  * examples/convert --network) instead of N x N hexagons. --warm T runs T
  * tau before the timed part (the stationary state instead of the start
- * from hexagons); rates are given per wall and per CPU second. */
+ * from hexagons); rates are given per wall and per CPU second. --vs-paper
+ * also runs vx_protocol_options_init_paper() on a copy of the warmed-up
+ * network, tau by tau in alternation, and prints the throughput ratio. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,7 +68,10 @@ int main(int argc, char **argv)
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
   double tol = 0, noise = VX_TABLE1_DELTA_LAMBDA, warm = 0;
-  int frozen = 0, pcg = -1, global = 0, paper = 0;
+  int frozen = 0, pcg = -1, global = 0, paper = 0, vs_paper = 0;
+  vx_network *net2 = NULL;
+  vx_protocol *p2 = NULL;
+  double cpu2 = 0;
   double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to;
   unsigned long seed = 1;
   const char *in = NULL;
@@ -92,11 +97,12 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--warm") && i + 1 < argc) warm = atof(argv[++i]);
     else if (!strcmp(argv[i], "--global") && i + 1 < argc) global = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--paper")) paper = 1;
+    else if (!strcmp(argv[i], "--vs-paper")) vs_paper = 1;
     else if (!strcmp(argv[i], "--in") && i + 1 < argc) in = argv[++i];
     else {
       printf("usage: %s [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear v0] [--seed S] "
              "[--no-lagged] [--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] "
-             "[--frozen] [--pcg N] [--warm T] [--global K] [--paper]\n", argv[0]);
+             "[--frozen] [--pcg N] [--warm T] [--global K] [--paper] [--vs-paper]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -128,6 +134,21 @@ int main(int argc, char **argv)
     fprintf(stderr, "warm-up: %s\n", vx_last_error());
     return 1;
   }
+  if (vs_paper) {
+    /* the paper's method on a copy of the same (warmed-up) network, run in
+     * alternation with the options above: the throughput ratio is
+     * measured in one run, on a shared machine */
+    vx_protocol_options po;
+    vx_protocol_options_init_paper(&po);
+    po.seed = seed + 1;
+    po.delta_lambda = noise;
+    po.topology = !frozen;
+    if (vx_network_clone(&net2, net) != VX_OK || vx_protocol_create(&p2, net2, &po) != VX_OK) {
+      fprintf(stderr, "%s\n", vx_last_error());
+      return 1;
+    }
+    if (shear > 0) vx_protocol_set_box(p2, VX_BOX_SIMPLE_SHEAR, shear);
+  }
   memset(&tot, 0, sizeof tot);
   vx_protocol_set_observer(p, count, &tot);
   printf("# libvertex %s bench_protocol: %s, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
@@ -143,6 +164,16 @@ int main(int argc, char **argv)
     if (st != VX_OK) {
       fprintf(stderr, "t = %g: %s\n", vx_protocol_time(p), vx_last_error());
       return 1;
+    }
+    if (p2) {
+      double a = cpu_now();
+      st = vx_protocol_advance(p2, 1.0);
+      cpu2 += cpu_now() - a;
+      c0 += cpu_now() - a; /* not this protocol's time */
+      if (st != VX_OK) {
+        fprintf(stderr, "paper settings, t = %g: %s\n", vx_protocol_time(p2), vx_last_error());
+        return 1;
+      }
     }
     if ((i + 1) % 10 == 0)
       fprintf(stderr, "\r  t = %.0f / %.0f, %.2f tau/s", vx_protocol_time(p), tau,
@@ -178,6 +209,16 @@ int main(int argc, char **argv)
          c.t1, c.t1_reverted, c.extrusions, c.divisions,
          (double)c.t1 / (double)vx_network_cell_count(net) / vx_protocol_time(p));
   /* (counts and the T1 rate include the warm-up) */
+  if (p2) {
+    double tp2 = (double)(int)(tau + 0.5);
+    printf("paper settings (vx_protocol_options_init_paper: dt 0.01, tolerance 1e-10, global "
+           "balance every step), same network, alternated tau by tau: %.3f tau per CPU second\n",
+           tp2 / cpu2);
+    printf("throughput ratio, these options / the paper's: %.2f\n",
+           ((vx_protocol_time(p) - warm) / cpu) / (tp2 / cpu2));
+    vx_protocol_destroy(p2);
+    vx_network_destroy(net2);
+  }
   vx_protocol_destroy(p);
   vx_network_destroy(net);
   return 0;
