@@ -762,7 +762,9 @@ vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
     }
   }
   for (s = 0; s < ns; s++) nmark += mark[s] != 0;
-  if (pc->r + 4 * nmark > VX_PRECOND_MAX_RANK) {
+  /* capturing costs two forward solves per dof: beyond a few slots a fresh
+   * factorization is cheaper, and better */
+  if (nmark > VX_PRECOND_MAX_CAPTURE || pc->r + 4 * nmark > VX_PRECOND_MAX_RANK) {
     *rebuild = 1;
     goto done;
   }

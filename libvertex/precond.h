@@ -31,6 +31,10 @@
 
 /* Rank of the Woodbury correction above which the caller refactors. */
 #define VX_PRECOND_MAX_RANK 96
+/* More slots to capture at once than this, and the caller refactors: 4
+ * forward solves per slot cost as much as a numeric factorization at ~6
+ * slots (30x30), and a fresh factor preconditions better. */
+#define VX_PRECOND_MAX_CAPTURE 6
 
 /* Index of the current Hessian's rows in slot space (precond.c). */
 typedef struct vx__pc_rows {
