@@ -153,11 +153,6 @@ void vx__hessian_pattern_free(vx_hessian_pattern *p)
   memset(p, 0, sizeof *p);
 }
 
-static int vx__cmp_u64(const void *a, const void *b)
-{
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return (x > y) - (x < y);
-}
 
 /* Slot of entry (i, j), i <= j, by binary search in column j. */
 static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
@@ -174,8 +169,8 @@ static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
 
 vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
 {
-  size_t nv = net->nv, npairs = 0, c, k, q, np = 0, nslots = 0;
-  uint64_t *pairs = NULL;
+  size_t nv = net->nv, npairs = 0, c, k, np = 0, nslots = 0;
+  int *pairs = NULL;
   int *verts = NULL, *cnt = NULL;
   vx_status st = VX_OK;
 
@@ -190,7 +185,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     npairs += n * (n + 1) / 2;
     nslots += 4 * n * n;
   }
-  pairs = vx__malloc_array(npairs + nv, sizeof(uint64_t));
+  pairs = vx__malloc_array(npairs + nv, sizeof(int));
   verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
   cnt = vx__calloc(nv + 1, sizeof(int));
   p->colptr = vx__malloc_array(2 * nv + 1, sizeof(int));
@@ -205,23 +200,59 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }
-  /* vertex pairs (u <= w) sharing a cell, keyed w * nv + u; every vertex
-   * gets its diagonal pair */
-  for (k = 0; k < nv; k++) pairs[np++] = (uint64_t)k * nv + k;
-  for (c = 0; c < net->nc; c++) {
-    size_t n = vx__cell_polygon(net, c, verts, NULL), i, j;
-    for (i = 0; i < n; i++)
-      for (j = 0; j < n; j++) {
-        uint64_t u = (uint64_t)verts[i], w = (uint64_t)verts[j];
-        if (u < w) pairs[np++] = w * nv + u;
+  /* for every vertex w the vertices u < w that share a cell with it,
+   * sorted: through the vertex -> cells incidence and a stamp per vertex
+   * (linear in the pattern's size; no global sort) */
+  {
+    size_t ne = net->cell_start[net->nc], *vstart, *fill, w;
+    int *vcell, *seen, *list;
+    vstart = vx__calloc(nv + 1, sizeof(size_t));
+    fill = vx__malloc_array(nv + 1, sizeof(size_t));
+    vcell = vx__malloc_array(ne ? ne : 1, sizeof(int));
+    seen = vx__malloc_array(nv ? nv : 1, sizeof(int));
+    list = pairs; /* npairs + nv >= the number of (u < w) pairs */
+    if (!vstart || !fill || !vcell || !seen) {
+      vx__free(vstart);
+      vx__free(fill);
+      vx__free(vcell);
+      vx__free(seen);
+      st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)",
+                    nv);
+      goto done;
+    }
+    for (c = 0; c < net->nc; c++)
+      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+        vstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
+    for (k = 0; k < nv; k++) vstart[k + 1] += vstart[k];
+    memcpy(fill, vstart, (nv + 1) * sizeof(size_t));
+    for (c = 0; c < net->nc; c++)
+      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+        vcell[fill[vx__edge_from(net, net->cell_edge[k])]++] = (int)c;
+    for (k = 0; k < nv; k++) seen[k] = -1;
+    /* cnt[w] = 1 + number of u < w; the lists one after the other */
+    for (w = 0, np = 0; w < nv; w++) {
+      size_t first = np, a, b, e;
+      for (a = vstart[w]; a < vstart[w + 1]; a++) {
+        size_t cc = (size_t)vcell[a];
+        for (e = net->cell_start[cc]; e < net->cell_start[cc + 1]; e++) {
+          int u = vx__edge_from(net, net->cell_edge[e]);
+          if ((size_t)u >= w || seen[u] == (int)w) continue;
+          seen[u] = (int)w;
+          list[np++] = u;
+        }
       }
+      for (a = first + 1; a < np; a++) { /* insertion sort: ~10 entries */
+        int x = list[a];
+        for (b = a; b > first && list[b - 1] > x; b--) list[b] = list[b - 1];
+        list[b] = x;
+      }
+      cnt[w] = (int)(np - first) + 1;
+    }
+    vx__free(vstart);
+    vx__free(fill);
+    vx__free(vcell);
+    vx__free(seen);
   }
-  qsort(pairs, np, sizeof(uint64_t), vx__cmp_u64);
-  for (k = 0, q = 0; k < np; k++)
-    if (q == 0 || pairs[k] != pairs[q - 1]) pairs[q++] = pairs[k];
-  np = q;
-  /* per vertex w: number of distinct u <= w */
-  for (k = 0; k < np; k++) cnt[pairs[k] / nv]++;
   /* column 2w has 2 (cnt - 1) + 1 rows, column 2w+1 has 2 (cnt - 1) + 2 */
   p->colptr[0] = 0;
   for (k = 0; k < nv; k++) {
@@ -235,27 +266,20 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     goto done;
   }
   {
-    size_t w = 0, start = 0;
-    for (k = 0; k <= np; k++) {
-      if (k == np || pairs[k] / nv != w) {
-        /* emit columns of vertex w from pairs[start..k) (sorted by u) */
-        int c0 = p->colptr[2 * w], c1 = p->colptr[2 * w + 1];
-        size_t t;
-        for (t = start; t < k; t++) {
-          int u = (int)(pairs[t] % nv);
-          if ((size_t)u == w) continue;
-          p->rowind[c0++] = 2 * u;
-          p->rowind[c0++] = 2 * u + 1;
-          p->rowind[c1++] = 2 * u;
-          p->rowind[c1++] = 2 * u + 1;
-        }
-        p->rowind[c0++] = (int)(2 * w);
-        p->rowind[c1++] = (int)(2 * w);
-        p->rowind[c1++] = (int)(2 * w + 1);
-        if (k == np) break;
-        w = pairs[k] / nv;
-        start = k;
+    const int *list = pairs;
+    size_t w, t = 0;
+    for (w = 0; w < nv; w++) {
+      int c0 = p->colptr[2 * w], c1 = p->colptr[2 * w + 1], j;
+      for (j = 1; j < cnt[w]; j++, t++) {
+        int u = list[t];
+        p->rowind[c0++] = 2 * u;
+        p->rowind[c0++] = 2 * u + 1;
+        p->rowind[c1++] = 2 * u;
+        p->rowind[c1++] = 2 * u + 1;
       }
+      p->rowind[c0++] = (int)(2 * w);
+      p->rowind[c1++] = (int)(2 * w);
+      p->rowind[c1++] = (int)(2 * w + 1);
     }
   }
   for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);
