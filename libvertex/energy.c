@@ -70,60 +70,127 @@ double vx__energy(const vx_network *net)
   return W;
 }
 
+/* The gradient of one cell's area and perimeter terms with respect to its
+ * vertices, in edge order (gc: 2 n values); returns the cell's energy. */
+static double vx__cell_gradient(const vx_network *net, size_t c, double *gc)
+{
+  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+  double A, L, cA, cL, lp[2], lk[2], ep[2], lpn, W;
+  vx__cell_AL(net, c, &A, &L);
+  W = 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * net->cGamma[c] * L * L;
+  cA = net->cK[c] * (A - net->cA0[c]);
+  cL = net->cGamma[c] * L;
+  /* dA/dr_k = (1/2) ((l_{k-1} + l_k)_y, -(l_{k-1} + l_k)_x);
+   * dL/dr_k = e_{k-1} - e_k */
+  vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
+  lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
+  ep[0] = lp[0] / lpn;
+  ep[1] = lp[1] / lpn;
+  for (k = 0; k < n; k++) {
+    double ln, ek[2];
+    vx__edge_vector(net, net->cell_edge[s + k], lk);
+    ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+    ek[0] = lk[0] / ln;
+    ek[1] = lk[1] / ln;
+    gc[2 * k] = cA * 0.5 * (lp[1] + lk[1]) + cL * (ep[0] - ek[0]);
+    gc[2 * k + 1] = -cA * 0.5 * (lp[0] + lk[0]) + cL * (ep[1] - ek[1]);
+    lp[0] = lk[0];
+    lp[1] = lk[1];
+    ep[0] = ek[0];
+    ep[1] = ek[1];
+  }
+  return W;
+}
+
+/* The force dW/dl of bond b (paper Eqs. 1, 7: line tension and active
+ * stress); its energy returned. */
+static double vx__bond_force(const vx_network *net, size_t b, double pc, double ps, double f[2])
+{
+  double l[2], len, W, Sa = net->mech.Sigma_a;
+  vx__bond_vector(net, (int)b, l);
+  len = sqrt(l[0] * l[0] + l[1] * l[1]);
+  W = net->tension[b] * len;
+  f[0] = net->tension[b] * l[0] / len;
+  f[1] = net->tension[b] * l[1] / len;
+  if (Sa != 0) {
+    W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+    f[0] -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
+    f[1] -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
+  }
+  return W;
+}
+
 double vx__energy_gradient(const vx_network *net, double *g)
 {
-  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  double W = 0, pc, ps, gc[2 * VX_EVENT_RING_MAX + 2];
   size_t c, b;
   vx__active_nematic(net, &pc, &ps);
   memset(g, 0, 2 * net->nv * sizeof(double));
   for (c = 0; c < net->nc; c++) {
     size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-    double A, L, cA, cL, lp[2], lk[2], ep[2], lpn;
-    vx__cell_AL(net, c, &A, &L);
-    W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
-         0.5 * net->cGamma[c] * L * L;
-    cA = net->cK[c] * (A - net->cA0[c]);
-    cL = net->cGamma[c] * L;
-    /* dA/dr_k = (1/2) ((l_{k-1} + l_k)_y, -(l_{k-1} + l_k)_x);
-     * dL/dr_k = e_{k-1} - e_k */
-    vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
-    lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
-    ep[0] = lp[0] / lpn;
-    ep[1] = lp[1] / lpn;
-    for (k = 0; k < n; k++) {
-      int e = net->cell_edge[s + k], v = vx__edge_from(net, e);
-      double ln, ek[2];
-      vx__edge_vector(net, e, lk);
-      ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
-      ek[0] = lk[0] / ln;
-      ek[1] = lk[1] / ln;
-      g[2 * v] += cA * 0.5 * (lp[1] + lk[1]) + cL * (ep[0] - ek[0]);
-      g[2 * v + 1] += -cA * 0.5 * (lp[0] + lk[0]) + cL * (ep[1] - ek[1]);
-      lp[0] = lk[0];
-      lp[1] = lk[1];
-      ep[0] = ek[0];
-      ep[1] = ek[1];
+    double *q = n <= VX_EVENT_RING_MAX + 1 ? gc : vx__malloc_array(2 * n, sizeof(double));
+    if (!q) { /* a cell with more sides than any split makes: the slow path */
+      W = NAN;
+      continue;
     }
+    W += vx__cell_gradient(net, c, q);
+    for (k = 0; k < n; k++) {
+      int v = vx__edge_from(net, net->cell_edge[s + k]);
+      g[2 * v] += q[2 * k];
+      g[2 * v + 1] += q[2 * k + 1];
+    }
+    if (q != gc) vx__free(q);
   }
   for (b = 0; b < net->nb; b++) {
     int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
-    double l[2], len, fx, fy;
-    vx__bond_vector(net, (int)b, l);
-    len = sqrt(l[0] * l[0] + l[1] * l[1]);
-    W += net->tension[b] * len;
-    fx = net->tension[b] * l[0] / len;
-    fy = net->tension[b] * l[1] / len;
-    if (Sa != 0) {
-      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
-      fx -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
-      fy -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
-    }
-    g[2 * n] += fx;
-    g[2 * n + 1] += fy;
-    g[2 * m] -= fx;
-    g[2 * m + 1] -= fy;
+    double f[2];
+    W += vx__bond_force(net, b, pc, ps, f);
+    g[2 * n] += f[0];
+    g[2 * n + 1] += f[1];
+    g[2 * m] -= f[0];
+    g[2 * m + 1] -= f[1];
   }
   return W;
+}
+
+void vx__vertex_gradient(const vx_network *net, int v, double g[2])
+{
+  double pc, ps, gc[2 * VX_EVENT_RING_MAX + 2];
+  size_t c, b;
+  vx__active_nematic(net, &pc, &ps);
+  g[0] = g[1] = 0;
+  /* the same terms in the same order as vx__energy_gradient: bitwise its
+   * values for this vertex */
+  for (c = 0; c < net->nc; c++) {
+    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+    int has = 0;
+    for (k = 0; k < n && !has; k++) has = vx__edge_from(net, net->cell_edge[s + k]) == v;
+    if (!has) continue;
+    if (n > VX_EVENT_RING_MAX + 1) {
+      g[0] = g[1] = NAN; /* more sides than any network here has */
+      return;
+    }
+    vx__cell_gradient(net, c, gc);
+    for (k = 0; k < n; k++)
+      if (vx__edge_from(net, net->cell_edge[s + k]) == v) {
+        g[0] += gc[2 * k];
+        g[1] += gc[2 * k + 1];
+      }
+  }
+  for (b = 0; b < net->nb; b++) {
+    double f[2];
+    int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
+    if (m != v && n != v) continue;
+    vx__bond_force(net, b, pc, ps, f);
+    if (n == v) {
+      g[0] += f[0];
+      g[1] += f[1];
+    }
+    if (m == v) {
+      g[0] -= f[0];
+      g[1] -= f[1];
+    }
+  }
 }
 
 double vx__max_force(size_t nv, const double *g)

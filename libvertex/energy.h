@@ -35,6 +35,11 @@ double vx__bond_energy(const vx_network *net, size_t b, double pc, double ps);
 /* W and its gradient g (2 nv). Returns W. */
 double vx__energy_gradient(const vx_network *net, double *g);
 
+/* dW/dR of vertex v alone (bitwise its entries of vx__energy_gradient, at
+ * the cost of a scan of the cell edge lists instead of the whole gradient):
+ * the forces of a tentative split. */
+void vx__vertex_gradient(const vx_network *net, int v, double g[2]);
+
 /* max_m |g_m| over vertices. */
 double vx__max_force(size_t nv, const double *g);
 

@@ -803,15 +803,16 @@ static vx_status vx__op_split(vx_network *w, const vx__ring *r, int v, size_t i0
  * a -> b (index bn) of a tentative split, F = -dW/dR (physics.md 5.4). */
 static vx_status vx__separating_force(const vx_network *w, int bn, double *sep)
 {
-  double *g = vx__malloc_array(2 * w->nv, sizeof(double)), l[2], len;
+  double ga[2], gb[2], l[2], len;
   int a = w->bond_v[2 * bn], b = w->bond_v[2 * bn + 1];
-  if (!g) return vx__fail(VX_ERR_NOMEM, "out of memory computing split forces");
-  vx__energy_gradient(w, g);
+  /* the forces on the two new vertices only (the whole gradient cost O(N)
+   * per tentative split) */
+  vx__vertex_gradient(w, a, ga);
+  vx__vertex_gradient(w, b, gb);
   vx__bond_vector(w, bn, l);
   len = hypot(l[0], l[1]);
   /* R_a - R_b = -l and F = -g, so (F_a - F_b).(R_a - R_b) = (g_a - g_b).l */
-  *sep = ((g[2 * a] - g[2 * b]) * l[0] + (g[2 * a + 1] - g[2 * b + 1]) * l[1]) / len;
-  vx__free(g);
+  *sep = ((ga[0] - gb[0]) * l[0] + (ga[1] - gb[1]) * l[1]) / len;
   if (!isfinite(*sep))
     return vx__fail(VX_ERR_NUMERIC, "non-finite force on a tentative split of vertex %d", a);
   return VX_OK;
