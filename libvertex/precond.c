@@ -73,6 +73,15 @@ static vx_status vx__pc_nomem(const char *what)
   return vx__fail(VX_ERR_NOMEM, "out of memory for the preconditioner (%s)", what);
 }
 
+/* A failed CHOLMOD call: out of memory is VX_ERR_NOMEM, the rest numeric. */
+static vx_status vx__pc_cholmod_fail(const cholmod_common *cm, const char *what)
+{
+  if (cm->status == CHOLMOD_OUT_OF_MEMORY)
+    return vx__fail(VX_ERR_NOMEM, "CHOLMOD ran out of memory in the preconditioner's %s", what);
+  return vx__fail(VX_ERR_NUMERIC, "CHOLMOD failed in the preconditioner's %s (status %d)", what,
+                  cm->status);
+}
+
 /* Full symmetric rows (CSR) of an upper-triangular CSC matrix. */
 static vx_status vx__pc_full_rows(vx_precond *pc, size_t n, const int *colptr,
                                   const int *rowind, const double *val)
@@ -157,7 +166,7 @@ static vx_status vx__pc_work(vx_precond *pc, cholmod_common *cm, size_t ns)
   if (pc->Yd) cholmod_free_dense(&pc->Yd, cm);
   if (pc->Ed) cholmod_free_dense(&pc->Ed, cm);
   pc->Bd = cholmod_zeros(ns, 1, CHOLMOD_REAL, cm);
-  if (!pc->Bd) return vx__fail(VX_ERR_NOMEM, "CHOLMOD ran out of memory (preconditioner)");
+  if (!pc->Bd) return vx__pc_cholmod_fail(cm, "work vector");
   return VX_OK;
 }
 
@@ -211,13 +220,13 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
     if (g) pc->V = g;
     if (!a || !b || !c || !e || !f || !h || !g) return vx__pc_nomem("slots");
   }
-  if (!pc->K) {
-    pc->K = vx__malloc_array(VX_PRECOND_MAX_RANK * VX_PRECOND_MAX_RANK, sizeof(double));
+  /* (each once: a failure half-way leaves the others for the next call) */
+  if (!pc->K) pc->K = vx__malloc_array(VX_PRECOND_MAX_RANK * VX_PRECOND_MAX_RANK, sizeof(double));
+  if (!pc->Klu)
     pc->Klu = vx__malloc_array(VX_PRECOND_MAX_RANK * VX_PRECOND_MAX_RANK, sizeof(double));
-    pc->Kperm = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(size_t));
-    pc->Cinv_d = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(double));
-    if (!pc->K || !pc->Klu || !pc->Kperm || !pc->Cinv_d) return vx__pc_nomem("capacitance matrix");
-  }
+  if (!pc->Kperm) pc->Kperm = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(size_t));
+  if (!pc->Cinv_d) pc->Cinv_d = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(double));
+  if (!pc->K || !pc->Klu || !pc->Kperm || !pc->Cinv_d) return vx__pc_nomem("capacitance matrix");
   pc->nslot = nslot;
   pc->ns = ns;
   if ((st = vx__pc_work(pc, cm, ns)) != VX_OK) return st;
@@ -481,9 +490,7 @@ static vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double 
   for (k = 0; k < n; k++) b[k] = u[perm ? perm[k] : (int)k];
   if (!cholmod_solve2(CHOLMOD_L, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
       !pc->Xd)
-    return vx__fail(cm->status == CHOLMOD_OUT_OF_MEMORY ? VX_ERR_NOMEM : VX_ERR_NUMERIC,
-                    "CHOLMOD failed in the preconditioner's forward solve (status %d)",
-                    cm->status);
+    return vx__pc_cholmod_fail(cm, "forward solve");
   memcpy(x, pc->Xd->x, n * sizeof(double));
   return VX_OK;
 }
@@ -818,8 +825,7 @@ vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, dou
   for (k = 0; k < ns; k++) b[k] = bs[perm ? perm[k] : (int)k];
   if (!cholmod_solve2(CHOLMOD_L, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
       !pc->Xd)
-    return vx__fail(VX_ERR_NUMERIC, "CHOLMOD failed in the preconditioner (status %d)",
-                    cm->status);
+    return vx__pc_cholmod_fail(cm, "forward solve");
   memcpy(y, pc->Xd->x, ns * sizeof(double));
   if (pc->r > 0) {
     /* y -= V K^-1 V' y */
@@ -839,8 +845,7 @@ vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, dou
   memcpy(b, y, ns * sizeof(double));
   if (!cholmod_solve2(CHOLMOD_Lt, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
       !pc->Xd)
-    return vx__fail(VX_ERR_NUMERIC, "CHOLMOD failed in the preconditioner (status %d)",
-                    cm->status);
+    return vx__pc_cholmod_fail(cm, "backward solve");
   {
     const double *x = pc->Xd->x;
     for (k = 0; k < ns; k++) bs[perm ? perm[k] : (int)k] = x[k];
