@@ -45,6 +45,7 @@ mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 subdir('include')
 subdir('libvertex')
 subdir('pkgconfig')
+subdir('python')
 
 fig_built = []
 if get_option('examples')
