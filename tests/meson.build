@@ -54,6 +54,9 @@ else
     suite: 'unit')
 endif
 
+# The Python bindings (issue 21): pytest over python/vertex (suite 'python').
+subdir('python')
+
 # examples/convert and the benchmarks' --in option (issue 20).
 if get_option('examples')
   vx_convert_deps = [vx_example_exes['convert'], vx_example_exes['bench_protocol'],
