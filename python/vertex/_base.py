@@ -276,13 +276,16 @@ class Nematic(collections.namedtuple("Nematic", "xx xy")):
 
     @property
     def norm(self):
+        """sqrt(xx^2 + xy^2)."""
         return math.hypot(self.xx, self.xy)
 
     @property
     def angle(self):
+        """Axis angle atan2(xy, xx) / 2 [rad]."""
         return 0.5 * math.atan2(self.xy, self.xx)
 
     def matrix(self):
+        """The 2x2 array [[xx, xy], [xy, -xx]]."""
         return np.array([[self.xx, self.xy], [self.xy, -self.xx]])
 
 

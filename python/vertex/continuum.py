@@ -81,6 +81,7 @@ class ContinuumModel(Options):
         self.update(**params)
 
     def copy(self):
+        """An independent copy."""
         new = ContinuumModel.__new__(ContinuumModel)
         c = self._struct()
         ctypes.memmove(ctypes.addressof(c), ctypes.addressof(self._c), ctypes.sizeof(c))
@@ -89,6 +90,7 @@ class ContinuumModel(Options):
 
     @classmethod
     def defaults(cls, kind="linear"):
+        """The C defaults of a kind (vx_continuum_model_init()) as a dict."""
         return cls(kind).as_dict()
 
     # --------------------------------------------------------------- laws
@@ -270,6 +272,7 @@ class Schedule:
 
     @classmethod
     def coerce(cls, value):
+        """A Schedule from a Schedule, a tuple of its arguments or a dict."""
         if isinstance(value, Schedule):
             return value
         if isinstance(value, (tuple, list)):
@@ -284,16 +287,7 @@ class Schedule:
             check(lib.vx_continuum_schedule_init(byref(c), int(self.mode), float(self.rate),
                                                  float(self.t_on), float(self.t_off)))
             return c
-        fn, err = self.rate_fn, self._error
-
-        def _rate(t, _user):
-            try:
-                return float(fn(t))
-            except BaseException as exc:
-                err.capture(exc)
-                return math.nan
-
-        self._cfn = _ffi.RATE_FN(_rate)
+        self._cfn = _ffi.RATE_FN(self._error.guard(self.rate_fn, 1))
         check(lib.vx_continuum_schedule_init(byref(c), int(self.mode), 0.0, -math.inf,
                                              math.inf))
         c.rate_fn = self._cfn
@@ -505,28 +499,23 @@ def fit_series(model, series, free=None, integrate=None, **options):
     return out
 
 
-def fit_steady(model, data, free=None, **options):
-    """Fit the stable steady state to SteadyData (paper Figs. 5, 8, Table II)."""
-    c, keep = data._to_c()
+def _fit_data(cfn, model, data, free, options):
+    c, _keep = data._to_c()
     fo, _k = _fit_options(free, options)
     m = model.copy()
-    return _run_fit(lambda r: lib.vx_continuum_fit_steady(r, byref(m._c), byref(c),
-                                                          byref(fo._c)), m)
+    return _run_fit(lambda r: cfn(r, byref(m._c), byref(c), byref(fo._c)), m)
+
+
+def fit_steady(model, data, free=None, **options):
+    """Fit the stable steady state to SteadyData (paper Figs. 5, 8, Table II)."""
+    return _fit_data(lib.vx_continuum_fit_steady, model, data, free, options)
 
 
 def fit_reduced(reduced, data, free=None, **options):
     """Fit a ReducedModel to ReducedData (paper Fig. 7, Table III)."""
-    c, keep = data._to_c()
-    fo, _k = _fit_options(free, options)
-    m = reduced.copy()
-    return _run_fit(lambda r: lib.vx_continuum_fit_reduced(r, byref(m._c), byref(c),
-                                                           byref(fo._c)), m)
+    return _fit_data(lib.vx_continuum_fit_reduced, reduced, data, free, options)
 
 
 def fit_stress(model, data, free=None, **options):
     """Fit the stress-magnitude law to StressData (paper Figs. 9, 5B)."""
-    c, keep = data._to_c()
-    fo, _k = _fit_options(free, options)
-    m = model.copy()
-    return _run_fit(lambda r: lib.vx_continuum_fit_stress(r, byref(m._c), byref(c),
-                                                          byref(fo._c)), m)
+    return _fit_data(lib.vx_continuum_fit_stress, model, data, free, options)

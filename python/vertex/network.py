@@ -215,14 +215,17 @@ class Network(Resource):
     # ------------------------------------------------------------ counts, box
     @property
     def vertex_count(self):
+        """Number of vertices."""
         return lib.vx_network_vertex_count(self._ptr)
 
     @property
     def cell_count(self):
+        """Number of cells."""
         return lib.vx_network_cell_count(self._ptr)
 
     @property
     def bond_count(self):
+        """Number of bonds."""
         return lib.vx_network_bond_count(self._ptr)
 
     @property
@@ -289,6 +292,7 @@ class Network(Resource):
         return v
 
     def set_tension(self, b, value):
+        """Set the line tension of bond b [K A0^(3/2)] (finite)."""
         check(lib.vx_network_set_tension(self._ptr, c_size_t(int(b)), float(value)))
 
     @property
@@ -296,8 +300,7 @@ class Network(Resource):
         """Every bond's line tension, (bond_count,) [K A0^(3/2)]; assign an
         array of that length to set them all (nothing changes if a value is
         refused)."""
-        ptr = self._ptr
-        return np.array([lib.vx_network_tension(ptr, b) for b in range(self.bond_count)])
+        return self._per_index(lib.vx_network_tension, float, self.bond_count)
 
     @tensions.setter
     def tensions(self, values):
@@ -343,48 +346,46 @@ class Network(Resource):
             raise IndexError("%s index %d out of range (%d %ss)" % (what, i, n, what))
         return i
 
-    def _per_cell(self, fn, dtype=float):
+    def _per_index(self, fn, dtype=float, count=None):
+        """fn(net, i) for every cell index i (or every index below count)."""
         ptr = self._ptr
-        return np.array([fn(ptr, c) for c in range(self.cell_count)], dtype=dtype)
+        n = self.cell_count if count is None else count
+        return np.array([fn(ptr, i) for i in range(n)], dtype=dtype)
 
     @property
     def cell_areas(self):
         """Signed cell areas (CCW positive), (cell_count,) [A0]."""
-        return self._per_cell(lib.vx_network_cell_area)
+        return self._per_index(lib.vx_network_cell_area)
 
     @property
     def cell_perimeters(self):
         """Cell perimeters, (cell_count,) [sqrt(A0)]."""
-        return self._per_cell(lib.vx_network_cell_perimeter)
+        return self._per_index(lib.vx_network_cell_perimeter)
 
     @property
     def cell_shape_indices(self):
         """Shape index P/sqrt(A) per cell (3.722 for a regular hexagon)."""
-        return self._per_cell(lib.vx_network_cell_shape_index)
+        return self._per_index(lib.vx_network_cell_shape_index)
 
     @property
     def cell_sides(self):
         """Number of sides (= neighbours) per cell, int array."""
-        return self._per_cell(lib.vx_network_cell_sides, np.int64)
+        return self._per_index(lib.vx_network_cell_sides, np.int64)
 
     @property
     def cell_ids(self):
         """Stable id of every cell index, int array."""
-        return self._per_cell(lib.vx_network_cell_id, np.int64)
+        return self._per_index(lib.vx_network_cell_id, np.int64)
 
     @property
     def vertex_ids(self):
         """Stable id of every vertex index, int array."""
-        ptr = self._ptr
-        return np.array([lib.vx_network_vertex_id(ptr, v) for v in range(self.vertex_count)],
-                        dtype=np.int64)
+        return self._per_index(lib.vx_network_vertex_id, np.int64, self.vertex_count)
 
     @property
     def vertex_degrees(self):
         """Bonds at every vertex (3, or >= 4 for a high-order vertex)."""
-        ptr = self._ptr
-        return np.array([lib.vx_network_vertex_degree(ptr, v) for v in range(self.vertex_count)],
-                        dtype=np.int64)
+        return self._per_index(lib.vx_network_vertex_degree, np.int64, self.vertex_count)
 
     @property
     def cell_centroids(self):
@@ -489,6 +490,7 @@ class Network(Resource):
 
     @property
     def event_count(self):
+        """Number of events in the log."""
         return lib.vx_network_event_count(self._ptr)
 
     def event(self, i):
@@ -502,6 +504,7 @@ class Network(Resource):
         return [self.event(i) for i in range(self.event_count)]
 
     def clear_events(self):
+        """Empty the event log."""
         lib.vx_network_clear_events(self._ptr)
 
     def apply_topology(self, options=None, rng=None, time=0.0):

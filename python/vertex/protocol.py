@@ -90,6 +90,7 @@ class Observables:
         return v
 
     def as_dict(self):
+        """Every field, converted, as a dict."""
         return {n: getattr(self, n) for n in self._names}
 
     def __repr__(self):
@@ -319,21 +320,33 @@ class Protocol(Resource):
         pure_shear (rate = V~xx) or simple_shear (rate = v0 = V~xy)."""
         check(lib.vx_protocol_set_box(self._ptr, int(BoxMode.of(mode)), float(rate)))
 
+    def _install(self, fn, call):
+        """Register a Python callback and hand its key to C with call(key);
+        undo the registration if C refuses. Returns the key."""
+        key = self._state.register(fn)
+        st = call(key)
+        if st != 0:
+            self._state.release(key)
+            check(st)
+        return key
+
+    def _replace(self, attr, key):
+        """Keep ``key`` in the slot ``attr``, releasing the callback it held."""
+        old = getattr(self, attr)
+        if old is not None:
+            self._state.release(old)
+        setattr(self, attr, key)
+
     def set_schedule(self, fn):
         """``fn(t) -> (mode, rate)`` called at the start of every step with
         its start time t; None removes it. An exception stops the step."""
         ptr = self._ptr
         if fn is None:
             check(lib.vx_protocol_set_schedule(ptr, _NO_SCHEDULE, None))
+            key = None
         else:
-            key = self._state.register(fn)
-            st = lib.vx_protocol_set_schedule(ptr, _SCHEDULE, key)
-            if st != 0:
-                self._state.release(key)
-                check(st)
-        if self._schedule_key is not None:
-            self._state.release(self._schedule_key)
-        self._schedule_key = None if fn is None else key
+            key = self._install(fn, lambda k: lib.vx_protocol_set_schedule(ptr, _SCHEDULE, k))
+        self._replace("_schedule_key", key)
 
     def set_delta_lambda(self, value):
         """Tension noise DeltaLambda [K A0^(3/2)] from the next step on."""
@@ -379,11 +392,8 @@ class Protocol(Resource):
         if not callable(observer):
             raise TypeError("an observer is a callable fn(network, phase, observables) or a "
                             "VtkSeries, got %r" % (observer,))
-        key = self._state.register(observer)
-        st = lib.vx_protocol_add_observer(ptr, _OBSERVER, key, byref(oid))
-        if st != 0:
-            self._state.release(key)
-            check(st)
+        key = self._install(observer, lambda k: lib.vx_protocol_add_observer(
+            ptr, _OBSERVER, k, byref(oid)))
         self._observers[oid.value] = (key, observer, None, None)
         return oid.value
 
@@ -408,14 +418,9 @@ class Protocol(Resource):
         else:
             if not callable(observer):
                 raise TypeError("an observer is a callable fn(network, phase, observables)")
-            key = self._state.register(observer)
-            st = lib.vx_protocol_set_observer(ptr, _OBSERVER, key)
-            if st != 0:
-                self._state.release(key)
-                check(st)
-        if self._user_key is not None:
-            self._state.release(self._user_key)
-        self._user_key = key
+            key = self._install(observer, lambda k: lib.vx_protocol_set_observer(
+                ptr, _OBSERVER, k))
+        self._replace("_user_key", key)
 
     def attach(self, analyser):
         """Feed an Analyser from every step (vx_protocol_attach). The C API

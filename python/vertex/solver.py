@@ -49,6 +49,7 @@ class RelaxStats:
         self.__dict__.update(d)
 
     def as_dict(self):
+        """The fields as a dict."""
         return dict(self.__dict__)
 
     def __repr__(self):

@@ -49,9 +49,11 @@ class EventCounts(tuple):
 
     @classmethod
     def from_c(cls, c):
+        """From a VxEventCounts struct."""
         return cls(*(getattr(c, n) for n in cls._names))
 
     def to_c(self):
+        """As a VxEventCounts struct."""
         return _ffi.VxEventCounts(*self)
 
     def __add__(self, other):
@@ -60,6 +62,7 @@ class EventCounts(tuple):
         return EventCounts(*(a + b for a, b in zip(self, other)))
 
     def as_dict(self):
+        """The six counts by name."""
         return dict(zip(self._names, self))
 
     def __repr__(self):
@@ -67,7 +70,8 @@ class EventCounts(tuple):
 
 
 for _i, _n in enumerate(EventCounts._names):
-    setattr(EventCounts, _n, property(lambda self, i=_i: tuple.__getitem__(self, i)))
+    setattr(EventCounts, _n, property(lambda self, i=_i: tuple.__getitem__(self, i),
+                                      doc="Number of %s events." % _n))
 
 
 class Event:
@@ -124,6 +128,18 @@ class CallbackError:
         if self.exc is None:
             self.exc = exc
 
+    def guard(self, fn, nargs=0):
+        """A callback for C returning a double: fn(first nargs arguments) as
+        a float (the rest, the C context, is ignored), or NaN, which the
+        library refuses, when fn raised (the exception is kept)."""
+        def call(*args):
+            try:
+                return float(fn(*args[:nargs]))
+            except BaseException as exc:
+                self.capture(exc)
+                return math.nan
+        return call
+
     def reraise(self, note=None):
         exc, self.exc = self.exc, None
         if exc is not None:
@@ -150,24 +166,9 @@ class RandomSource:
         self.uniform = uniform
         self.gaussian = gaussian
         self.error = CallbackError()
-        err = self.error
-
-        def _u(_ctx):
-            try:
-                return float(uniform())
-            except BaseException as exc:
-                err.capture(exc)
-                return math.nan
-
-        def _g(_ctx):
-            try:
-                return float(gaussian())
-            except BaseException as exc:
-                err.capture(exc)
-                return math.nan
-
-        self._cu = _ffi.UNIFORM_FN(_u)
-        self._cg = _ffi.GAUSSIAN_FN(_g) if gaussian is not None else _ffi.GAUSSIAN_FN()
+        self._cu = _ffi.UNIFORM_FN(self.error.guard(uniform))
+        self._cg = (_ffi.GAUSSIAN_FN(self.error.guard(gaussian)) if gaussian is not None
+                    else _ffi.GAUSSIAN_FN())
         self._c = _ffi.VxRandom(self._cu, self._cg, None)
 
     @classmethod

@@ -55,9 +55,11 @@ class ShearDecomposition:
         self.__dict__.update(record(c))
 
     def as_array(self):
+        """The terms of TERMS as a (len(TERMS), 2) array of (xx, xy)."""
         return np.array([tuple(getattr(self, t)) for t in self.TERMS])
 
     def as_dict(self):
+        """The fields as a dict."""
         return dict(self.__dict__)
 
     def __repr__(self):
@@ -74,6 +76,7 @@ class AnalyserStats:
         self.__dict__.update(record(c))
 
     def as_dict(self):
+        """The fields as a dict."""
         return dict(self.__dict__)
 
     def __repr__(self):
@@ -116,6 +119,7 @@ class Analyser(Resource):
 
     @property
     def kind(self):
+        """The Triangulation (dual or subcellular)."""
         return Triangulation.of(lib.vx_analyser_kind(self._ptr))
 
     def advance(self, network, time):
@@ -151,12 +155,14 @@ class Analyser(Resource):
         return nematic(q)
 
     def statistics(self):
+        """The AnalyserStats counters."""
         s = _ffi.VxAnalyserStats()
         check(lib.vx_analyser_statistics(self._ptr, byref(s)))
         return AnalyserStats(s)
 
     @property
     def triangle_count(self):
+        """Number of triangles of the current state."""
         return lib.vx_analyser_triangle_count(self._ptr)
 
     def triangle(self, i):

@@ -49,6 +49,7 @@ class VtkSeries(Resource):
 
     @property
     def frame_count(self):
+        """Number of frames written so far."""
         return lib.vx_vtk_series_frame_count(self._ptr)
 
     def __repr__(self):

@@ -112,3 +112,25 @@ def test_every_public_function_is_bound():
 def test_library_is_the_build_tree_one():
     assert os.path.realpath(vertex.library_path) == os.path.realpath(
         os.environ.get("VERTEX_LIBRARY", vertex.library_path))
+
+
+def test_every_public_name_is_documented():
+    """help() works everywhere: every public class, function, method and
+    property of the package has a docstring."""
+    import inspect
+    missing = []
+    for name in vertex.__all__:
+        obj = getattr(vertex, name)
+        if inspect.ismodule(obj) or isinstance(obj, (str, dict)):
+            continue
+        if not (obj.__doc__ or "").strip():
+            missing.append(name)
+        if inspect.isclass(obj):
+            for k, v in vars(obj).items():
+                if k.startswith("_"):
+                    continue
+                f = v if isinstance(v, property) else getattr(v, "__func__", v)
+                if (isinstance(v, property) or inspect.isfunction(f)) and not (
+                        f.__doc__ or "").strip():
+                    missing.append("%s.%s" % (name, k))
+    assert not missing, missing
