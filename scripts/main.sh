@@ -8,7 +8,10 @@
 #      (hexagonal and disordered starts),
 #   3. runs every figure program build-main/examples/fig* at quick scale:
 #      `fig... --scale quick --out figures/`,
-#   4. writes figures/index.md: what was run, its exit status, the files it
+#   4. runs the Python examples python/examples/fig1_snapshot.py and
+#      fig4_linear_fit.py (docs/python.md) at the same scale, from the build
+#      tree (nothing installed): figures/py_fig1.png, py_fig4.png,
+#   5. writes figures/index.md: what was run, its exit status, the files it
 #      produced; each program's output is kept in figures/NAME.log.
 # It prints every command it runs. Exit status 0 only if everything it ran
 # succeeded.
@@ -22,9 +25,11 @@ set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-# libqhull-dev: the Voronoi constructor (reentrant Qhull)
+# libqhull-dev: the Voronoi constructor (reentrant Qhull); python3-numpy and
+# python3-matplotlib: the Python examples (the package `vertex`, python/)
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libqhull-dev libopenblas0-serial python3 binutils gnuplot-nox)
+  libqhull-dev libopenblas0-serial python3 python3-numpy python3-matplotlib binutils
+  gnuplot-nox)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh
@@ -115,6 +120,20 @@ for prog in "$build"/examples/fig*; do
 done
 if [ "$nfig" -eq 0 ]; then
   echo "== no figure program ($build/examples/fig*) exists in this version: no figure reproduced"
+fi
+
+# The Python examples, with Debian's python3, the package of python/ and the
+# library of this build (as `meson devenv` would set them).
+pylib=$build/libvertex/libvertex.so
+if [ -x /usr/bin/python3 ] && [ -f "$pylib" ] && [ -d python/examples ]; then
+  pyenv=(env VERTEX_LIBRARY="$pylib" PYTHONPATH="$(pwd)/python" PYTHONDONTWRITEBYTECODE=1
+    MPLBACKEND=Agg)
+  run py_fig1 "${pyenv[@]}" /usr/bin/python3 python/examples/fig1_snapshot.py --scale "$scale" \
+    --out "$out/"
+  run py_fig4 "${pyenv[@]}" /usr/bin/python3 python/examples/fig4_linear_fit.py \
+    --scale "$scale" --out "$out/"
+else
+  echo "== /usr/bin/python3, $pylib or python/examples missing: Python examples skipped"
 fi
 
 {

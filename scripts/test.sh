@@ -10,7 +10,9 @@
 #                   -Dwerror=true -Dfault_injection=true, with LeakSanitizer
 #                   on (the failure-injection test, tests/test_faults.c,
 #                   runs here; the fuzz-corpus replay, suite 'fuzz', runs
-#                   in both builds)
+#                   in both builds; the Python suite, test 'python', runs in
+#                   both, here in python3 with libasan preloaded and without
+#                   LeakSanitizer, docs/python.md)
 # Both build directories are wiped and rebuilt from scratch. The last line
 # printed is the sum over both runs: "N passed, M failed, K skipped"
 # (a build that fails counts as one failure). Exit status 0 only if nothing
@@ -25,10 +27,13 @@ root=$(pwd)
 # gnuplot-nox: the figure tests then check the PNGs too, and the main-smoke
 # test (scripts/main.sh, which needs it) installs nothing itself;
 # libqhull-dev: the Voronoi constructor (reentrant Qhull); python3-vtk9: the
-# VTK output is read back by VTK's own reader (tests/test_vtk.py)
+# VTK output is read back by VTK's own reader (tests/test_vtk.py);
+# python3-numpy, python3-pytest, python3-matplotlib: the Python bindings'
+# test suite and examples (tests/python/, the test 'python'; also needed by
+# the main-smoke test, which runs scripts/main.sh)
 packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libgsl-dev
-  libqhull-dev libopenblas0-serial python3 python3-vtk9 binutils doxygen libopenmpi-dev
-  openmpi-bin gnuplot-nox)
+  libqhull-dev libopenblas0-serial python3 python3-vtk9 python3-numpy python3-pytest
+  python3-matplotlib binutils doxygen libopenmpi-dev openmpi-bin gnuplot-nox)
 
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh

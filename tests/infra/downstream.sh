@@ -3,7 +3,9 @@
 #
 # usage: downstream.sh BUILD_DIR DOWNSTREAM_DIR SOURCE_ROOT
 # environment (set by meson): VX_MESON, VX_PKG_CONFIG, VX_CC, VX_CXX (empty:
-# no C++ compiler), VX_SANITIZE (meson's b_sanitize value).
+# no C++ compiler), VX_SANITIZE (meson's b_sanitize value), VX_PYTHON (the
+# python3 of the Python package; empty: none installed), VX_ASAN_RT (the
+# compiler's libasan.so, preloaded into python3 in sanitized builds).
 #
 # 1. `meson install --destdir TMP` of the build tree BUILD_DIR.
 # 2. Checks the installed tree: vertex.pc (found wherever the libdir is,
@@ -23,6 +25,11 @@
 #    code this test compiles), and its "bring your own tissue" example (the
 #    second ```c block) is tissue.c verbatim: built and run as hello.c is,
 #    it must also write tissue.vtp.
+# 6. The README's Python example (its ```python block) is hello.py verbatim;
+#    it runs with Debian's python3 (VX_PYTHON) from the installed package
+#    alone (PYTHONPATH = the installed purelib directory, no VERTEX_LIBRARY):
+#    the package must find the installed libvertex.so by itself, and prints
+#    the line the README shows. Skipped (not failed) without python3-numpy.
 # Exit 77 (skip) when pkg-config or meson is missing; when only the C++
 # compiler is missing the C half runs and the test then exits 77.
 set -euo pipefail
@@ -247,6 +254,60 @@ if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cf
 else
   cat "$work/cc_tissue.log"
   fail "compiling tissue.c against the installed libvertex failed (log above)"
+fi
+
+# --- 6. the Python package, installed ----------------------------------------
+python=${VX_PYTHON:-}
+if [ -z "$python" ]; then
+  echo "SKIP Python half: the Python package is not built (-Dpython, python3)"
+else
+  awk '/^```python[ \t]*$/ { on = 1; next } on && /^```/ { exit } on { print }' \
+    "$root/README.md" > "$tmp/readme.py"
+  if cmp -s "$tmp/readme.py" "$srcdir/hello.py"; then
+    ok "README.md's Python example is tests/infra/downstream/hello.py verbatim"
+  else
+    diff -u "$srcdir/hello.py" "$tmp/readme.py" | sed 's/^/       /' || true
+    fail "README.md's Python example (\`\`\`python block) differs from tests/infra/downstream/hello.py"
+  fi
+  pkg=$(find "$dest" -path '*/vertex/__init__.py' | head -n 1)
+  if [ -z "$pkg" ]; then
+    fail "no vertex/__init__.py installed under $dest"
+  else
+    pydir=$(dirname "$(dirname "$pkg")")
+    ok "Python package installed in ${pydir#"$dest"}/vertex"
+    [ -f "$pydir/vertex/_paths.py" ] && ok "vertex/_paths.py (where the library is) installed" ||
+      fail "vertex/_paths.py not installed"
+    pyenv=(env -u VERTEX_LIBRARY PYTHONPATH="$pydir" PYTHONDONTWRITEBYTECODE=1)
+    if [ "$sanitize" != none ] && [ -n "$sanitize" ] && [ -n "${VX_ASAN_RT:-}" ]; then
+      # an ASan-built library in an uninstrumented interpreter: runtime first;
+      # the interpreter's own allocations at exit are not leaks of libvertex
+      pyenv+=(LD_PRELOAD="$VX_ASAN_RT" ASAN_OPTIONS=detect_leaks=0)
+    fi
+    cp "$srcdir/hello.py" "$work/"
+    if ! "${pyenv[@]}" "$python" -c 'import numpy' 2> /dev/null; then
+      echo "SKIP Python example: numpy missing for $python (Debian: python3-numpy)"
+    elif (cd "$work" && "${pyenv[@]}" "$python" -c 'import vertex; print(vertex.library_path)') \
+           > "$work/pylib.out" 2> "$work/pylib.err"; then
+      case $(cat "$work/pylib.out") in
+        "$libdir"/libvertex.so*) ok "the installed package loads the installed $(sed "s|^$dest||" "$work/pylib.out")" ;;
+        *) fail "the installed package loads '$(cat "$work/pylib.out")', not the library in $libdir" ;;
+      esac
+      if (cd "$work" && "${pyenv[@]}" "$python" hello.py) > "$work/hello_py.out" 2> "$work/hello_py.err"; then
+        sed 's/^/       | /' "$work/hello_py.out"
+        if grep -Eqx 't = 1\.00 tau, W/N = 0\.4[0-9]+, T1s = [0-9]+' "$work/hello_py.out"; then
+          ok "hello.py (README) ran against the installed package and library"
+        else
+          fail "hello.py printed an unexpected line (above)"
+        fi
+      else
+        sed 's/^/       | /' "$work/hello_py.out" "$work/hello_py.err"
+        fail "hello.py failed against the installed package (output above)"
+      fi
+    else
+      sed 's/^/       | /' "$work/pylib.err"
+      fail "import vertex from the installed package failed (above)"
+    fi
+  fi
 fi
 
 if [ -z "$cxx" ]; then

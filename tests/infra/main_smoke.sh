@@ -9,6 +9,8 @@
 #     every figure program built, each with exit status 0;
 #   - every figure program wrote OUT/NAME.log, and OUT/NAME.png when
 #     gnuplot is installed;
+#   - the Python examples (rows py_fig1, py_fig4) ran and wrote their PNGs,
+#     when /usr/bin/python3 has numpy and matplotlib;
 #   - OUT/runs/ exists (realization files were written).
 # (The main job on a fresh checkout once ended after its first program: a
 # `find` of the not yet existing OUT/runs/ failed under pipefail.)
@@ -45,6 +47,11 @@ else
     [ -f "$prog" ] && [ -x "$prog" ] && names+=("$(basename "$prog")")
   done
   if [ "${#names[@]}" -le 2 ]; then fail "no figure program was built in $tmp/build/examples"; fi
+  # the Python examples (docs/python.md), when Debian's python3 can run them
+  if [ -d "$root/python/examples" ] &&
+     /usr/bin/python3 -c 'import numpy, matplotlib' > /dev/null 2>&1; then
+    names+=(py_fig1 py_fig4)
+  fi
   for name in "${names[@]}"; do
     # a row: | `NAME` | `command` | STATUS | ...
     row=$(grep -F "| \`$name\` |" "$index" || true)
@@ -56,6 +63,9 @@ else
     [ "$rc" = "0" ] || fail "$name: exit status '$rc' in index.md"
     [ -s "$out/$name.log" ] || fail "$name: no $name.log"
     case $name in
+    py_fig*)
+      [ -s "$out/$name.png" ] || fail "$name: no $name.png"
+      ;;
     fig*)
       if command -v gnuplot >/dev/null 2>&1 && [ ! -s "$out/$name.png" ]; then
         fail "$name: gnuplot is installed but no $name.png"

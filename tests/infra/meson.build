@@ -116,6 +116,11 @@ vx_downstream_env.set('VX_CXX',
 # A sanitized libvertex.so needs a sanitized program (the ASan runtime must
 # come first); the downstream programs are built with the same b_sanitize.
 vx_downstream_env.set('VX_SANITIZE', get_option('b_sanitize'))
+# The installed Python package (python/meson.build) is checked too: the
+# README's Python example runs from the DESTDIR tree.
+vx_downstream_env.set('VX_PYTHON', vx_python_enabled ? vx_python.full_path() : '')
+vx_downstream_env.set('VX_ASAN_RT', get_option('b_sanitize') != 'none' ? run_command(
+  cc.cmd_array() + ['-print-file-name=libasan.so'], check: true).stdout().strip() : '')
 test('downstream', vx_bash,
   args: [files('downstream.sh'), meson.project_build_root(),
          meson.current_source_dir() / 'downstream',
