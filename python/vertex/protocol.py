@@ -71,9 +71,8 @@ class Observables:
 
     @classmethod
     def _copy(cls, ptr):
-        c = _ffi.VxObservables()
-        ctypes.memmove(ctypes.addressof(c), ptr, ctypes.sizeof(c))
-        return cls(c)
+        """From a POINTER(VxObservables) valid only during the call: a copy."""
+        return cls(_ffi.VxObservables.from_buffer_copy(ptr.contents))
 
     def __getattr__(self, name):
         if name not in Observables._names:
@@ -160,9 +159,9 @@ def _observer_trampoline(key, _net, phase, obs):
     if state.pending is not None:  # a callback already raised in this call: stop
         return _ABORT
     try:
-        ph = Phase(phase) if phase in _PHASES else phase
-        state.phase = ph if isinstance(ph, Phase) else None
-        fn(state.network, ph, Observables._copy(ctypes.cast(obs, c_void_p).value))
+        ph = _PHASES.get(phase, phase)  # a phase a later library adds: a plain int
+        state.phase = ph if ph is not phase else None
+        fn(state.network, ph, Observables._copy(obs))
         return 0
     except BaseException as exc:
         state.pending = exc
@@ -186,7 +185,7 @@ def _schedule_trampoline(key, t, mode, rate):
         return _ABORT
 
 
-_PHASES = {int(p) for p in Phase}
+_PHASES = {int(p): p for p in Phase}
 _OBSERVER = _ffi.OBSERVER_FN(_observer_trampoline)
 _SCHEDULE = _ffi.SCHEDULE_FN(_schedule_trampoline)
 _NO_OBSERVER = _ffi.OBSERVER_FN()

@@ -19,10 +19,10 @@ def run(args, cwd=None):
                           env=dict(os.environ, MPLBACKEND="Agg"), cwd=cwd)
 
 
-def readme_block(lang, n):
-    """The n-th ```lang block of README.md (1-based), as text."""
+def readme_block(lang, n, doc="README.md"):
+    """The n-th ```lang block of README.md (or another doc; 1-based)."""
     blocks = re.findall(r"^```%s[ \t]*\n(.*?)^```" % lang,
-                        open(os.path.join(SOURCE_ROOT, "README.md")).read(), re.S | re.M)
+                        open(os.path.join(SOURCE_ROOT, doc)).read(), re.S | re.M)
     return blocks[n - 1]
 
 
@@ -80,3 +80,12 @@ def test_readme_python_example(tmp_path):
               cwd=str(tmp_path))
     assert out.returncode == 0, out.stderr
     assert re.fullmatch(r"t = 1\.00 tau, W/N = 0\.4\d+, T1s = \d+\n", out.stdout), out.stdout
+
+
+def test_docs_python_md_example(tmp_path):
+    """docs/python.md's first example runs and prints what its comment says."""
+    script = tmp_path / "example.py"
+    script.write_text(readme_block("python", 1, os.path.join("docs", "python.md")))
+    out = run([str(script)], cwd=str(tmp_path))
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("1.0 0.41787") and out.stdout.rstrip().endswith("(72, 2)")
