@@ -138,8 +138,8 @@ def _cycle(i, tmp):
     # else: dropped, freed by reference counting (__del__)
 
 
-@pytest.mark.skipif(SANITIZED, reason="ASan's quarantine holds freed memory: RSS is no measure "
-                                      "there (LeakSanitizer covers the C side)")
+@pytest.mark.skipif(SANITIZED, reason="ASan's quarantine keeps freed memory resident: RSS is no measure "
+                                      "there (LeakSanitizer checks the C tests)")
 def test_no_leak_under_repeated_create_destroy(tmp_path):
     """RSS after 300 warm-up cycles and after 1200 more. Measured: 0 KiB.
     One leaked 6 x 6 network per cycle would add ~7 MiB (1200 of them kept
