@@ -136,7 +136,10 @@ class VxProtocolOptions(Structure):
                 ("topology", c_int), ("topo", VxTopologyOptions), ("solver", VxSolverOptions),
                 ("record_interval", c_int), ("max_substep_depth", c_int),
                 ("max_topology_rounds", c_int), ("dynamics", c_int), ("friction", c_double),
-                ("integrator_dt", c_double)]
+                ("integrator_dt", c_double),
+                # since 0.3
+                ("global_interval", c_int), ("local_bond_length", c_double),
+                ("local_cell_area", c_double), ("stationary_tensions", c_int)]
 
 
 class VxObservables(Structure):
@@ -145,7 +148,8 @@ class VxObservables(Structure):
                 ("energy", c_double), ("stress", VxTensor), ("shear_stress", VxNematic),
                 ("counts", VxEventCounts), ("solver", VxRelaxStats), ("substeps", c_int),
                 ("relaxations", c_int), ("mean_area", c_double), ("mean_perimeter", c_double),
-                ("mean_shape_index", c_double), ("mean_cell_elongation", VxNematic)]
+                ("mean_shape_index", c_double), ("mean_cell_elongation", VxNematic),
+                ("balanced", c_int)]
 
 
 OBSERVER_FN = CFUNCTYPE(c_int, c_void_p, c_void_p, c_int, POINTER(VxObservables))
@@ -391,6 +395,7 @@ PROTOTYPES = {
     "vx_event_type_name": (c_char_p, [c_int]),
     # protocol.h
     "vx_protocol_options_init": (None, [POINTER(VxProtocolOptions)]),
+    "vx_protocol_options_init_paper": (None, [POINTER(VxProtocolOptions)]),
     "vx_protocol_create": (_S, [_PP, _P, POINTER(VxProtocolOptions)]),
     "vx_protocol_destroy": (None, [_P]),
     "vx_protocol_set_box": (_S, [_P, c_int, c_double]),

@@ -36,10 +36,29 @@ class ProtocolOptions(Options):
         "dynamics": "quasistatic (force balance, the paper's model) or overdamped",
         "friction": "overdamped: vertex friction xi [K A0 tau_Lambda]",
         "integrator_dt": "overdamped: largest Euler step [tau_Lambda]; 0: 0.1 xi/(K A0)",
+        "global_interval": "force balance of the whole network every this many steps; "
+                           "between, only the patches at short bonds and small cells "
+                           "(1 = every step, the paper's method)",
+        "local_bond_length": "between global balances: bonds shorter than this are relaxed "
+                             "locally [sqrt(A0)]",
+        "local_cell_area": "between global balances: cells smaller than this are relaxed "
+                           "locally [A0]",
+        "stationary_tensions": "draw the tensions from N(lambda0, delta_lambda^2) at creation",
     }
     _enums = {"dynamics": Dynamics}
-    _bools = frozenset({"topology"})
+    _bools = frozenset({"topology", "stationary_tensions"})
     _nested = {"topo": TopologyOptions, "solver": SolverOptions}
+
+
+def _paper_options(**fields):
+    """The paper's method (vx_protocol_options_init_paper: dt 0.01, force
+    tolerance 1e-10, global balance every step), then ``fields``."""
+    opts = ProtocolOptions()
+    _ffi.lib.vx_protocol_options_init_paper(ctypes.byref(opts._c))
+    return opts.update(**fields)
+
+
+ProtocolOptions.paper = staticmethod(_paper_options)
 
 
 document(ProtocolOptions, """Options of a Protocol (vx_protocol_options); the keyword arguments
@@ -61,7 +80,9 @@ class Observables:
     shear_stress (Nematic) [K A0], counts (EventCounts), solver (RelaxStats
     of the last force balance), substeps, relaxations, mean_area [A0],
     mean_perimeter [sqrt(A0)], mean_shape_index, mean_cell_elongation
-    (Nematic)."""
+    (Nematic), balanced (1 if the whole network was force balanced in the
+    last step). energy, stress, shear_stress and the shape means are NaN in
+    the phases within a step (relaxed, topology, retry)."""
 
     __slots__ = ("_c",)
     _names = tuple(n for n, _t in _ffi.VxObservables._fields_)

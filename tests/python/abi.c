@@ -64,6 +64,10 @@ int main(void)
   F(vx_protocol_options, max_substep_depth); F(vx_protocol_options, max_topology_rounds);
   F(vx_protocol_options, dynamics); F(vx_protocol_options, friction);
   F(vx_protocol_options, integrator_dt);
+  F(vx_protocol_options, global_interval);
+  F(vx_protocol_options, local_bond_length);
+  F(vx_protocol_options, local_cell_area);
+  F(vx_protocol_options, stationary_tensions);
   S(vx_observables);
   F(vx_observables, time); F(vx_observables, step); F(vx_observables, lx); F(vx_observables, ly);
   F(vx_observables, skew); F(vx_observables, rho); F(vx_observables, gamma);
@@ -72,6 +76,7 @@ int main(void)
   F(vx_observables, relaxations); F(vx_observables, mean_area);
   F(vx_observables, mean_perimeter); F(vx_observables, mean_shape_index);
   F(vx_observables, mean_cell_elongation);
+  F(vx_observables, balanced);
   S(vx_analyser_options);
   F(vx_analyser_options, struct_size); F(vx_analyser_options, integration);
   F(vx_analyser_options, gauss_points); F(vx_analyser_options, substeps);

@@ -27,6 +27,21 @@ def test_defaults_are_the_c_defaults(hexnet):
     assert "solver.force_tolerance=1e-10" in doc
 
 
+def test_paper_options_and_global_interval(hexnet):
+    """vx_protocol_options_init_paper and the 0.3 options through Python: a
+    run balanced every 5 steps reports which steps were balanced."""
+    paper = vertex.ProtocolOptions.paper()
+    assert (paper.dt, paper.solver.force_tolerance, paper.global_interval) == (0.01, 1e-10, 1)
+    assert vertex.ProtocolOptions.paper(seed=3).seed == 3
+    seen = []
+    with vertex.Protocol(hexnet, global_interval=5, seed=2) as p:
+        assert p.options.global_interval == 5 and p.options.local_bond_length == 0.1
+        p.add_observer(lambda net, phase, o: seen.append((o.step, o.balanced))
+                       if phase == vertex.Phase.STEP_END else None)
+        p.advance(0.1)
+    assert [b for _s, b in seen] == [int(s % 5 == 0) for s, _b in seen] and len(seen) == 10
+
+
 def test_keyword_options(hexnet):
     with vertex.Protocol(hexnet, delta_lambda=0.03, seed=5, dt=0.02, topology=False,
                          topo={"l_t1": 0.005, "l_new": 0.01},
