@@ -38,7 +38,7 @@ static double cpu_now(void)
 }
 
 typedef struct {
-  long steps, iterations, factorizations, analyses, pcg, substeps;
+  long steps, iterations, factorizations, analyses, pcg, substeps, last_step;
   double s_total, s_assembly, s_analysis, s_factorize, s_solve;
 } totals;
 
@@ -47,6 +47,13 @@ static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const v
   totals *t = ctx;
   (void)net;
   if (phase == VX_PHASE_RELAXED) {
+    /* (the observer sees no STEP_END, whose O(N) observables would be
+     * part of the timing: the first RELAXED of a step counts it) */
+    if (o->step != t->last_step) {
+      t->last_step = o->step;
+      t->steps++;
+      t->substeps += o->substeps;
+    }
     t->iterations += o->solver.iterations;
     t->factorizations += o->solver.factorizations;
     t->analyses += o->solver.analyses;
@@ -56,9 +63,6 @@ static vx_status count(void *ctx, const vx_network *net, vx_phase phase, const v
     t->s_analysis += o->solver.seconds_analysis;
     t->s_factorize += o->solver.seconds_factorize;
     t->s_solve += o->solver.seconds_solve;
-  } else if (phase == VX_PHASE_STEP_END) {
-    t->steps++;
-    t->substeps += o->substeps;
   }
   return VX_OK;
 }
@@ -116,6 +120,8 @@ int main(int argc, char **argv)
   if (paper) vx_protocol_options_init_paper(&o);
   else vx_protocol_options_init(&o);
   o.seed = seed;
+  /* no STEP_END notifications (the observer reads the solver statistics) */
+  o.record_interval = 1 << 30;
   if (global > 0) o.global_interval = global;
   o.solver.lagged_factor = lagged;
   o.solver.reuse_ordering = reuse;
@@ -150,6 +156,7 @@ int main(int argc, char **argv)
     if (shear > 0) vx_protocol_set_box(p2, VX_BOX_SIMPLE_SHEAR, shear);
   }
   memset(&tot, 0, sizeof tot);
+  tot.last_step = -1;
   vx_protocol_set_observer(p, count, &tot);
   printf("# libvertex %s bench_protocol: %s, DeltaLambda %g%s, dt %g, %g tau, shear %g, "
          "seed %lu, lagged factor %d, ordering %s%s, tolerance %g\n",
