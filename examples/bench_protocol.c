@@ -76,7 +76,7 @@ int main(int argc, char **argv)
   vx_network *net2 = NULL;
   vx_protocol *p2 = NULL;
   double cpu2 = 0;
-  double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to;
+  double tau = 100, shear = 0, t0, c0, wall, cpu, tt, tb, ts, tp, to, tt0, tb0, ts0, tp0, to0;
   unsigned long seed = 1;
   const char *in = NULL;
   char size[64];
@@ -164,6 +164,9 @@ int main(int argc, char **argv)
          lagged,
          ordering == VX_ORDERING_METIS ? "METIS" : "AMD", reuse ? " (reused)" : "",
          o.solver.force_tolerance);
+  /* the split below is of the measured window only (the warm-up's time
+   * is in the protocol's timers already) */
+  vx_protocol_timing(p, &tt0, &tb0, &ts0, &tp0, &to0);
   t0 = now();
   c0 = cpu_now();
   for (i = 0; i < (int)(tau + 0.5); i++) {
@@ -173,10 +176,11 @@ int main(int argc, char **argv)
       return 1;
     }
     if (p2) {
-      double a = cpu_now();
+      double a = cpu_now(), aw = now();
       st = vx_protocol_advance(p2, 1.0);
       cpu2 += cpu_now() - a;
       c0 += cpu_now() - a; /* not this protocol's time */
+      t0 += now() - aw;
       if (st != VX_OK) {
         fprintf(stderr, "paper settings, t = %g: %s\n", vx_protocol_time(p2), vx_last_error());
         return 1;
@@ -191,6 +195,11 @@ int main(int argc, char **argv)
   fprintf(stderr, "\n");
   vx_protocol_counts(p, &c);
   vx_protocol_timing(p, &tt, &tb, &ts, &tp, &to);
+  tt -= tt0;
+  tb -= tb0;
+  ts -= ts0;
+  tp -= tp0;
+  to -= to0;
   printf("simulated %.1f tau in %.2f s: %.2f tau per wall second (%.2f ms per step)\n",
          vx_protocol_time(p) - warm, wall, (vx_protocol_time(p) - warm) / wall,
          1e3 * wall / (double)tot.steps);

@@ -45,6 +45,12 @@
 #define VX_PATCH_TOL 1e-5
 /* a predictor step that inverts a cell is halved at most this often */
 #define VX_NEWTON_PREDICT_HALVINGS 6
+/* The predictor's conjugate gradients: at most this many iterations, to
+ * this relative residual (a Newton step as inexact as the global
+ * iterations' first, eta = 0.1; measured: 2 iterations as accurate in the
+ * T1 rate, docs/performance.md section 6) */
+#define VX_NEWTON_PREDICT_PCG 10
+#define VX_NEWTON_PREDICT_ETA 0.1
 #define VX_NEWTON_LOCAL_TOTAL 12
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
@@ -515,20 +521,34 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
 vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
-  double *g = s->g, *p = s->p, *x = net->pos, *x0 = s->x0, alpha, lmean, pmax = 0;
-  int k, rebuild = 0, positive = 0;
+  double *g = s->g, *p = s->p, *x = net->pos, *x0 = s->x0, alpha, lmean, pmax = 0, sd = 0;
+  int k, rebuild = 0, positive = 0, pd;
+  vx_relax_stats rs;
   vx_status st;
   *moved = 0;
   if (n == 0 || !s->opt.lagged_factor || !s->pc.valid) return VX_OK;
   if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
-  /* the slots of the vertices now (no captures: a predictor needs the
-   * lagged factor only approximately) */
-  if ((st = vx__pc_remap(&s->pc, net, vx__topology_hash(net), &rebuild)) != VX_OK) return st;
-  if (rebuild) return VX_OK;
-  vx__energy_gradient(net, g);
+  /* One inexact Newton step on the current Hessian, preconditioned by the
+   * lagged factor with its rows brought up to date as in a global
+   * iteration. (One application of the lagged factor alone, the Hessian
+   * of the last factorization, left ~1/4 of a step's displacement behind
+   * and raised the T1 rate by 8% at K = 20: docs/performance.md.) */
+  memset(&rs, 0, sizeof rs);
+  if ((st = vx__newton_start(s)) != VX_OK) return st;
+  if ((st = vx__newton_prepare(s, net, &rs)) != VX_OK) return st;
+  vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
+  if ((st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild)) != VX_OK)
+    return st;
+  if (rebuild || !s->pc.valid) return VX_OK; /* the next global balance refactors */
+  for (i = 0; i < n; i++) sd += ((const double *)s->A->x)[s->pat.diag_slot[i]];
+  sd = fabs(sd) / (double)n;
   for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
   vx__remove_mean(nv, s->gtmp);
-  if ((st = vx__pc_apply(&s->pc, &s->cm, s->gtmp, p)) != VX_OK) return st;
+  /* (an iteration limit or negative curvature leaves the conjugate
+   * gradients' last iterate, still a descent direction) */
+  pd = vx__newton_pcg(s, nv, s->gtmp, p, VX_NEWTON_SIGMA_MIN * (sd > 0 ? sd : 1),
+                      VX_NEWTON_PREDICT_ETA, VX_NEWTON_PREDICT_PCG, &rs, &st);
+  if (pd < 0) return st;
   vx__remove_mean(nv, p);
   lmean = vx__mean_bond(net);
   for (i = 0; i < nv; i++) {

@@ -792,26 +792,6 @@ done:
   return st;
 }
 
-vx_status vx__pc_remap(vx_precond *pc, const vx_network *net, unsigned long long h,
-                       int *rebuild)
-{
-  vx_status st;
-  *rebuild = 0;
-  if (!pc->valid) {
-    *rebuild = 1;
-    return VX_OK;
-  }
-  {
-    if (pc->nv == net->nv && (pc->hash == h || pc->map_hash == h)) return VX_OK;
-    if ((st = vx__pc_map(pc, net, rebuild)) != VX_OK || *rebuild) {
-      pc->valid = 0;
-      return st;
-    }
-    pc->map_hash = h;
-  }
-  return VX_OK;
-}
-
 vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, double *out)
 {
   size_t ns = pc->ns, v, k, c;

@@ -49,7 +49,7 @@ typedef struct vx_precond {
   double tau0;           /* shift of the base factorization */
   unsigned long long hash; /* topology the mapping was made for */
   unsigned long long base_hash; /* topology of the base */
-  unsigned long long map_hash;  /* topology the slot map alone was made for (vx__pc_remap) */
+  unsigned long long map_hash;  /* unused since 0.3.0's predictor syncs; kept in checkpoints (their format) */
 
   /* base matrix M0 in slot space: full symmetric rows (CSR, both halves) */
   size_t nslot, ns;      /* slots, dofs = 2 nslot */
@@ -118,12 +118,6 @@ vx_status vx__pc_reset(vx_precond *pc, cholmod_common *cm, cholmod_factor *L,
 vx_status vx__pc_sync(vx_precond *pc, cholmod_common *cm, const vx_network *net,
                       const vx_hessian_pattern *pat, const double *values,
                       unsigned long long hash, int *rebuild);
-
-/* The slot map alone (no captured rows) for the current network: enough
- * for an approximate M^-1 (a predictor step). *rebuild = 1 (and the
- * preconditioner invalid) when there are not enough free slots. */
-vx_status vx__pc_remap(vx_precond *pc, const vx_network *net, unsigned long long hash,
-                       int *rebuild);
 
 /* out = M^-1 in, both 2 nv vectors of the current network. */
 vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, double *out);
