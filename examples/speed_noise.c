@@ -122,6 +122,8 @@ V_TOL(4, 1e-4)
 V_GLOBAL(2, 1e-6, _tol6)
 V_GLOBAL(5, 1e-6, _tol6)
 V_GLOBAL(10, 1e-6, _tol6)
+V_GLOBAL(20, 1e-6, _tol6)
+V_GLOBAL(50, 1e-6, _tol6)
 V_GLOBAL(5, 1e-10, _tol10)
 V_GLOBAL(10, 1e-10, _tol10)
 
@@ -147,6 +149,8 @@ static const variant variants[] = {
   {"global2_tol6", "dt 0.01, global balance every 2 steps, tolerance 1e-6", v_global2_tol6},
   {"global5_tol6", "dt 0.01, global balance every 5 steps, tolerance 1e-6", v_global5_tol6},
   {"global10_tol6", "dt 0.01, global balance every 10 steps, tolerance 1e-6", v_global10_tol6},
+  {"global20_tol6", "dt 0.01, global balance every 20 steps, tolerance 1e-6", v_global20_tol6},
+  {"global50_tol6", "dt 0.01, global balance every 50 steps, tolerance 1e-6", v_global50_tol6},
   {"global5", "dt 0.01, global balance every 5 steps, tolerance 1e-10", v_global5_tol10},
   {"global10", "dt 0.01, global balance every 10 steps, tolerance 1e-10", v_global10_tol10},
 };

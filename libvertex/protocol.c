@@ -670,7 +670,7 @@ static vx_status vx__local_substep(vx_protocol *p)
   vx_status st;
   int round, moved;
   {
-    /* the far field follows the tension and box changes to first order */
+    /* the far field: one inexact Newton step (vx__solver_predict) */
     double t0 = vx__now();
     st = vx__solver_predict(p->solver, p->net, &moved);
     p->t_solver += vx__now() - t0;

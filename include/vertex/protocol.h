@@ -21,6 +21,12 @@
  * random number generator, seeded from the options: the same seed and
  * build give bitwise identical trajectories, also across
  * vx_protocol_save() / vx_protocol_load().
+ *
+ * @par Speed: set OMP_THREAD_LIMIT=1
+ * The force balance factors with CHOLMOD, whose Debian build opens OpenMP
+ * teams of a compiled-in size; with one realization per core they only
+ * oversubscribe, and factorizations cost ~2x the CPU. Run programs with
+ * `OMP_THREAD_LIMIT=1` in the environment (vertex/solver.h).
  */
 #ifndef VERTEX_PROTOCOL_H
 #define VERTEX_PROTOCOL_H

@@ -13,6 +13,19 @@
  * A solver owns its workspace (one CHOLMOD common each) and may be reused
  * for many networks; it is not shared between threads. Two solvers on two
  * threads never interfere.
+ *
+ * @par Threads inside CHOLMOD: set OMP_THREAD_LIMIT=1
+ * Debian's CHOLMOD (and other builds with OpenMP) opens an OpenMP team of a
+ * compiled-in size (CHOLMOD_OMP_NUM_THREADS, 4 on Debian 12) inside every
+ * supernodal factorization; OMP_NUM_THREADS does not change it, and the
+ * library cannot without changing process-wide OpenMP state. When
+ * realizations already run one per core those threads only oversubscribe:
+ * a 30x30 network's factorization takes 11 ms of CPU with
+ * `OMP_THREAD_LIMIT=1` in the environment and 25 ms without it (measured
+ * in one run on a loaded 2-core machine; docs/performance.md). Set
+ * `OMP_THREAD_LIMIT=1` before the program starts (the OpenMP runtime reads
+ * it once). The simplicial factorization, which has no OpenMP regions, is
+ * no way out: it takes 45 ms of CPU on the same matrix.
  */
 #ifndef VERTEX_SOLVER_H
 #define VERTEX_SOLVER_H
