@@ -8,7 +8,7 @@
 
 /* Signed area and elongation q~ (xx, xy) of the triangle with edge vectors
  * e = [E1x, E1y, E2x, E2y] from its first corner: the analyser's single
- * triangle shape (triangles.c), mirror convention for area < 0, q~ = 0 for
+ * triangle shape (triangles_shape.c), mirror convention for area < 0, q~ = 0 for
  * area 0. */
 void vx__triangle_elongation(const double e[4], double *area, double q[2]);
 
