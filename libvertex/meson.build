@@ -17,6 +17,8 @@ vx_sources = files(
   'random.c',
   'eventlog.c',
   'topology.c',
+  'topology_edit.c',
+  'topology_ops.c',
   'protocol.c',
   'checkpoint.c',
   'triangles.c',
