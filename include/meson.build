@@ -5,6 +5,7 @@ vx_public_headers = files(
   'vertex/network.h',
   'vertex/solver.h',
   'vertex/continuum.h',
+  'vertex/continuum_fit.h',
   'vertex/topology.h',
   'vertex/protocol.h',
   'vertex/triangulation.h',

@@ -10,6 +10,7 @@
 #include "vertex/network.h"
 #include "vertex/solver.h"
 #include "vertex/continuum.h"
+#include "vertex/continuum_fit.h"
 #include "vertex/topology.h"
 #include "vertex/protocol.h"
 #include "vertex/triangulation.h"

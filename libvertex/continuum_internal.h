@@ -1,5 +1,11 @@
-/* Private interface between continuum.c (models, steady states,
- * integration) and continuum_fit.c (least-squares fits). Not installed. */
+/* Private interface of the continuum module, shared by its files:
+ *   continuum.c            models, parameter table, constitutive laws, dq/dt
+ *   continuum_roots.c      real roots of polynomials up to degree 4
+ *   continuum_steady.c     steady states, stability, yield stress, linear
+ *                          solutions, the reduced anisotropic model
+ *   continuum_integrate.c  time integration (GSL odeiv2)
+ *   continuum_fit.c        the fits; continuum_fit_engine.c their engine
+ * Not installed. */
 #ifndef VX_CONTINUUM_INTERNAL_H
 #define VX_CONTINUUM_INTERNAL_H
 
@@ -39,6 +45,39 @@ void vx__continuum_r(const vx__cmodel *c, double a, double b, double *ra, double
 void vx__continuum_sigma(const vx__cmodel *c, double a, double b, double *sa, double *sb);
 double vx__continuum_sigma_magnitude(const vx__cmodel *c, double q, double dphi);
 
+/* Name of a model kind ("linear", ...). */
+const char *vx__continuum_kind_name(vx_continuum_kind k);
+
+/* Imposed shear rate (va, vb) and w = -omega of a box mode at rate v0
+ * (paper Eqs. D2, D3). */
+void vx__continuum_imposed(vx_box_mode mode, double v0, double *va, double *vb, double *w);
+/* dq/dt (paper Eqs. D1, D4), the size of its terms (the scale of its
+ * round-off), and the stability matrix S = d(dq/dt)/dq (Eq. D15). */
+void vx__continuum_rhs(const vx__cmodel *c, vx_box_mode mode, double v0, double a, double b,
+                       double *fa, double *fb);
+double vx__continuum_rhs_scale(const vx__cmodel *c, vx_box_mode mode, double v0, double a,
+                               double b);
+void vx__continuum_stability_matrix(const vx__cmodel *c, vx_box_mode mode, double v0, double a,
+                                    double b, double S[4]);
+/* Eigenvalues of a real 2x2 matrix, larger real part first; a complex
+ * pair has im[0] > 0. */
+void vx__continuum_eig2(const double S[4], double re[2], double im[2]);
+
+/* Validation of the common arguments: a finite nematic, a box mode with a
+ * finite rate (0 for VX_BOX_FIXED, allowed only with allow_fixed), and
+ * both with the model. fn names the caller. */
+vx_status vx__continuum_check_q(vx_nematic q, const char *fn, const char *what);
+vx_status vx__continuum_check_mode_rate(vx_box_mode mode, double v0, int allow_fixed,
+                                        const char *fn);
+vx_status vx__continuum_check_common(const vx_continuum_model *m, vx_box_mode mode, double v0,
+                                     vx_nematic q, int allow_fixed, const char *fn);
+
+/* Real roots of sum_{i<=n} c[i] x^i, n <= 4, ascending, each multiple root
+ * once; the count, or -1 if the polynomial is identically zero. */
+int vx__poly_roots(const double *c_in, int n, double *roots);
+/* c = a * b for polynomials of degree na, nb (coefficients ascending). */
+void vx__poly_mul(const double *a, int na, const double *b, int nb, double *c);
+
 /* Stable steady state on a prepared model; the mode and v0 are valid. */
 vx_status vx__continuum_steady_state(const vx__cmodel *c, vx_box_mode mode, double v0, double *a,
                                      double *b);
@@ -57,5 +96,33 @@ vx_status vx__continuum_check_reduced(const vx_continuum_reduced *r, const char 
 /* Reduced model on validated input: q^ss, delta phi^ss (Eq. D30). */
 vx_status vx__continuum_reduced_ss(const vx_continuum_reduced *r, double psi, double v0, double *q,
                                    double *dphi, double *sqrt_disc);
+
+/* ---- the fit engine (continuum_fit_engine.c) ---------------------- */
+
+/* Residuals (data - model) / sigma at the free parameters x into f. */
+typedef vx_status (*vx__resid_fn)(void *ctx, const double *x, double *f);
+
+/* One fit: the residual function, its sizes and the engine's scratch. */
+typedef struct vx__fit {
+  vx__resid_fn fn;
+  void *ctx;
+  size_t n, p;
+  double penalty;
+  double *x;  /* p: scratch parameter vector */
+  double *fp; /* n: residuals at x + h e_j */
+  double *fm; /* n: residuals at x - h e_j */
+  double *f0; /* n: residuals at x */
+  size_t evals;
+} vx__fit;
+
+/* Allocate the scratch of a fit of n residuals and p parameters (F->fn and
+ * F->ctx are set by the caller); release it (also after a failure). */
+vx_status vx__fit_alloc(vx__fit *F, size_t n, size_t p, const char *fn);
+void vx__fit_release(vx__fit *F);
+/* Run the trust region from x (in/out) and fill *res; absolute: the sigmas
+ * are absolute errors (else the errors are scaled by the reduced chi2). */
+vx_status vx__fit_run(vx_continuum_fit_result *res, vx__fit *F, double *x,
+                      const vx_continuum_param *params, const vx_continuum_fit_options *o,
+                      int absolute, const char *fn);
 
 #endif
