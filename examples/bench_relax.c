@@ -32,34 +32,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "vertex.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* splitmix64 + Box-Muller: a self-contained, reproducible generator */
-static unsigned long long rng_state;
-static double uniform01(void)
-{
-  unsigned long long z = (rng_state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-static double normal01(void)
-{
-  return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01());
-}
-static double normal_cb(void *ctx)
-{
-  (void)ctx;
-  return normal01();
-}
+#include "bench.h"
 
 /* --in FILE: the network to benchmark instead of n x n hexagons. */
 static const char *in_file;
@@ -67,21 +40,20 @@ static const char *in_file;
 static vx_network *start(int n)
 {
   vx_network *net;
-  if ((in_file ? vx_network_read(&net, in_file) : vx_network_create_hexagonal(&net, n, n, NULL)) !=
-      VX_OK) {
+  if (bench_start(&net, in_file, n, n) != VX_OK) {
     fprintf(stderr, "create: %s\n", vx_last_error());
     exit(1);
   }
   return net;
 }
 
+/* The start network with i.i.d. tensions N(Lambda0, noise^2). */
 static vx_network *make(int n, double noise, unsigned long long seed)
 {
   vx_network *net = start(n);
-  size_t b;
-  rng_state = seed;
-  for (b = 0; b < vx_network_bond_count(net); b++)
-    vx_network_set_tension(net, b, VX_TABLE1_LAMBDA0 + noise * normal01());
+  bench_rng r;
+  r.s = seed;
+  if (bench_noisy_tensions(net, noise, &r) != VX_OK) exit(1);
   return net;
 }
 
@@ -115,6 +87,8 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
   return net;
 }
 
+static double normal_cb(void *ctx) { return bench_normal01(ctx); }
+
 /* One exact OU update of every tension (dt = 0.01 tau), left unrelaxed:
  * the perturbation every protocol step starts from. It often has no
  * minimum at fixed topology (a bond near the T1 threshold collapses; in
@@ -122,40 +96,27 @@ static vx_network *prepared(int n, double tau, double noise, unsigned long long 
 static vx_network *ou_step(const vx_network *balanced, double noise, unsigned long long seed)
 {
   vx_network *net;
-  vx_random r = {NULL, normal_cb, NULL};
+  bench_rng g;
+  vx_random r;
+  g.s = seed + 1;
+  r.uniform = NULL;
+  r.gaussian = normal_cb;
+  r.ctx = &g;
   if (vx_network_clone(&net, balanced) != VX_OK) exit(1);
-  rng_state = seed + 1;
   if (vx_network_ou_step(net, VX_TABLE1_LAMBDA0, noise, 0.01, VX_TABLE1_TAU, &r) != VX_OK) exit(1);
   return net;
 }
 
-/* Random displacement of every vertex, N(0, sigma^2) per coordinate with
- * sigma = min(0.01, 0.1 x its shortest bond) [sqrt(A0)]: the balanced
- * state stays the minimum (no bond can flip), every mode is excited. */
+/* Random displacement of every vertex (bench_displaced). */
 static vx_network *moved(const vx_network *balanced, unsigned long long seed)
 {
+  bench_rng r;
   vx_network *net;
-  size_t nv = vx_network_vertex_count(balanced), b, v, m, k;
-  double *xy = malloc(2 * nv * sizeof *xy), *lmin = malloc(nv * sizeof *lmin);
-  if (!xy || !lmin || vx_network_clone(&net, balanced) != VX_OK) exit(1);
-  for (v = 0; v < nv; v++) lmin[v] = 0.1;
-  for (b = 0; b < vx_network_bond_count(net); b++) {
-    double l = 0.1 * vx_network_bond(net, b, &m, &k, NULL);
-    if (l < lmin[m]) lmin[m] = l;
-    if (l < lmin[k]) lmin[k] = l;
-  }
-  vx_network_get_positions(net, xy);
-  rng_state = seed + 2;
-  for (v = 0; v < nv; v++) {
-    xy[2 * v] += lmin[v] * normal01();
-    xy[2 * v + 1] += lmin[v] * normal01();
-  }
-  if (vx_network_set_positions(net, xy) != VX_OK) {
+  r.s = seed + 2;
+  if (!(net = bench_displaced(balanced, &r))) {
     fprintf(stderr, "displacement: %s\n", vx_last_error());
     exit(1);
   }
-  free(xy);
-  free(lmin);
   return net;
 }
 
@@ -172,7 +133,7 @@ static int run(const vx_network *proto, const vx_network *warm, vx_method m, vx_
   vx_solver *s;
   vx_solver_options o;
   vx_status r;
-  double t0 = now();
+  double t0 = bench_wall();
   size_t b;
   vx_solver_options_init(&o);
   o.method = m;
@@ -188,10 +149,10 @@ static int run(const vx_network *proto, const vx_network *warm, vx_method m, vx_
     vx_solver_relax(s, net, st);
     for (b = 0; b < vx_network_bond_count(net); b++)
       vx_network_set_tension(net, b, vx_network_tension(proto, b));
-    t0 = now();
+    t0 = bench_wall();
   }
   r = vx_solver_relax(s, net, st);
-  *secs = now() - t0;
+  *secs = bench_wall() - t0;
   if (r != VX_OK)
     fprintf(stderr, "  %s: %s (fallbacks 0x%x)\n", vx_method_name(m), vx_last_error(),
             (unsigned)st->fallbacks);

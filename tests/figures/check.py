@@ -464,7 +464,7 @@ def check_fig9(out, tables, log):
     return e
 
 # ------------------------------------------------------ fig3, fig4, fig6 ---
-# Pure-shear ensembles (examples/pureshear.c): V~xx = rate for the shear
+# Pure-shear ensembles (examples/support/pureshear.c): V~xx = rate for the shear
 # time, then a fixed box; dual and subcellular shear decompositions.
 
 def _ps_protocol(t):

@@ -5,7 +5,7 @@ Runs `PROGRAM --scale smoke` twice into fresh directories: once with
 2 threads, once as `mpirun -np 2` (one thread per rank), and compares
 the data rows of every TSV (check.data_rows: the '#' header lines, which
 hold the command line, differ by design). Realizations i run on rank
-i % 2 and are gathered exactly (figcommon.c), so the two must be
+i % 2 and are gathered exactly (examples/support/fig_ensemble.c), so the two must be
 identical. Exit status 77 (skipped) when the build has no MPI
 (HAVE_MPI = 0, i.e. not configured with -Dmpi=enabled) or mpirun is not
 installed, or when mpirun cannot start 2 ranks of a trivial program (an

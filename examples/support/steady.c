@@ -1,31 +1,6 @@
-/* steady.h: run a prepared protocol at a constant shear rate until the
- * mean elongation Q plateaus, then average over a window (shared by fig5
- * and the fig7/fig9 realization, active.c). Header-only (static inline)
- * because fig5 is built from fig5.c alone.
- *
- * Plateau test (docs/figures.md, "Steady states"): Q is sampled every
- * `sample_dt` tau from the shear onset t = 0 (dual triangulation, the
- * paper's Q). At every sample time t >= window, the samples in
- * (t - window, t] are cut into STEADY_BLOCKS equal blocks; the least-squares
- * slope b of the block means against the block centre times gives the drift
- * b * window of each component Q_xx, Q_xy over the window. The plateau is
- * reached at the first t at which |drift| <= tol for both components (a
- * drift that small is within the tolerance whether it is transient or
- * noise). If that does not happen by t_max, the run is flagged
- * (reached = 0) and averaged from t_max on anyway. After the plateau time
- * t_p the run continues for `t_avg` tau; the steady state is the mean over
- * the samples in (t_p, t_p + t_avg], its standard error from STEADY_BATCHES
- * batch means (an underestimate when a batch is shorter than the
- * correlation time of Q, ~1/k1).
- *
- * A run whose protocol fails (vx_protocol_step returns an error even after
- * sub-stepping, e.g. a cell that self-intersects) is not an error of the
- * sweep: it is recorded with SS_FAILED = 1 and NAN values (steady_failed),
- * so one bad realization neither stops the sweep nor is silently replaced;
- * the programs report how many failed and leave them out of the fits.
- */
-#ifndef STEADY_H
-#define STEADY_H
+/* steady.c: constant-rate runs to a plateau of Q and their averages
+ * (steady.h). */
+#include "steady.h"
 
 #include <errno.h>
 #include <math.h>
@@ -33,56 +8,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "figcommon.h"
-
-#define STEADY_BLOCKS 8
-#define STEADY_BATCHES 5
-#define STEADY_PI 3.14159265358979323846
-
-typedef struct {
-  double sample_dt; /* spacing of the samples [tau] */
-  double window;    /* plateau-test window [tau] (>= 2 STEADY_BLOCKS samples) */
-  double tol;       /* drift tolerance over the window [1] */
-  double t_max;     /* end of the plateau search [tau after the onset] */
-  double t_avg;     /* averaging window after the plateau [tau] */
-  int n_series;     /* bins of the stored Q(t) series over [0, t_max + t_avg] */
-  double ckpt_every; /* mid-shear checkpoint every this many tau (0: none) */
-} steady_options;
-
-/* Result fields of steady_measure, followed by 2 n_series values: the bin
- * means of Q_xx (n_series values), then of Q_xy (NAN for bins after the
- * end of the run). Q is the dual triangulation's, Q_sub the subcellular's;
- * norms and angles are those of the time-averaged tensors. */
-enum {
-  SS_T_PLATEAU = 0, /* t_p [tau after onset] */
-  SS_REACHED,       /* 1 if the plateau test passed before t_max */
-  SS_DRIFT_XX,      /* drift of Q_xx over the window ending at t_p */
-  SS_DRIFT_XY,
-  SS_QXX, SS_QXX_SE, SS_QXY, SS_QXY_SE,
-  SS_QNORM, SS_QNORM_SE, SS_QPHI, SS_QPHI_SE, /* |Q|, angle of Q [rad] in (-pi/2, pi/2] */
-  SS_QSUB_XX, SS_QSUB_XY,
-  SS_SXX, SS_SXX_SE, SS_SXY, SS_SXY_SE, SS_SNORM, SS_SNORM_SE, /* Sigma~ [K A0] */
-  SS_RATE_MEASURED, /* imposed rate from the box: gamma/(2 t) simple, rho/t pure shear */
-  SS_T1_RATE,       /* full T1s per cell per tau over the averaging window */
-  SS_FAILED,        /* 1 if the protocol failed (step not converged even with sub-steps);
-                       then every other field is NAN but SS_T_PLATEAU = the time it failed
-                       after the onset (negative: minus the time in the preparation) */
-  SS_NFIELD
-};
-
-static inline int steady_result_size(const steady_options *o)
+int steady_result_size(const steady_options *o)
 {
   return SS_NFIELD + 2 * o->n_series;
 }
 
 /* Angle of a nematic, (-pi/2, pi/2]. */
-static inline double steady_angle(double xx, double xy)
+static double steady_angle(double xx, double xy)
 {
   return 0.5 * atan2(xy, xx);
 }
 
 /* Wrap an angle difference of nematics into (-pi/2, pi/2]. */
-static inline double steady_wrap(double d)
+double steady_wrap(double d)
 {
   while (d > (STEADY_PI / 2)) d -= STEADY_PI;
   while (d <= -(STEADY_PI / 2)) d += STEADY_PI;
@@ -91,7 +29,7 @@ static inline double steady_wrap(double d)
 
 /* Drift b * window of y over the samples [k0, k0 + m), STEADY_BLOCKS
  * blocks. */
-static inline double steady_drift(const double *t, const double *y, int k0, int m, double window)
+static double steady_drift(const double *t, const double *y, int k0, int m, double window)
 {
   double tb[STEADY_BLOCKS], yb[STEADY_BLOCKS], tm = 0, ym = 0, sxy = 0, sxx = 0;
   int b, j;
@@ -117,7 +55,7 @@ static inline double steady_drift(const double *t, const double *y, int k0, int 
 }
 
 /* Mean and batch-means standard error of x[k0 .. k0+m). */
-static inline void steady_mean_se(const double *x, int k0, int m, double *mean, double *se)
+static void steady_mean_se(const double *x, int k0, int m, double *mean, double *se)
 {
   double bm[STEADY_BATCHES], s = 0, ss = 0;
   int b, j;
@@ -142,8 +80,8 @@ static inline void steady_mean_se(const double *x, int k0, int m, double *mean, 
 
 /* Batch statistics of the norm and angle of the batch-mean tensors
  * (xx[k0..], xy[k0..]): SE of the norm and of the angle. */
-static inline void steady_norm_se(const double *xx, const double *xy, int k0, int m,
-                                  double *norm_se, double *phi_se)
+static void steady_norm_se(const double *xx, const double *xy, int k0, int m,
+                           double *norm_se, double *phi_se)
 {
   double n[STEADY_BATCHES], p[STEADY_BATCHES], nm = 0, pm = 0, sn = 0, sp = 0, ref = 0, mx = 0,
          my = 0;
@@ -184,7 +122,7 @@ static inline void steady_norm_se(const double *xx, const double *xy, int k0, in
 /* Write "\t" and v as %.8g (%.3g when `se`), or "\tNA" when v is not
  * finite (a failed run, no fit, no stable model state): data rows hold
  * finite numbers only; gnuplot skips NA (`set datafile missing "NA"`). */
-static inline void steady_put(FILE *f, double v, int se)
+void steady_put(FILE *f, double v, int se)
 {
   if (isfinite(v))
     fprintf(f, se ? "\t%.3g" : "\t%.8g", v);
@@ -209,7 +147,7 @@ typedef struct {
   size_t t1_p;
 } steady_state;
 
-static inline int steady_sidecar(char *buf, size_t size, const char *ckpt)
+static int steady_sidecar(char *buf, size_t size, const char *ckpt)
 {
   int n = snprintf(buf, size, "%s.steady", ckpt);
   return n < 0 || (size_t)n >= size ? -1 : 0;
@@ -218,8 +156,8 @@ static inline int steady_sidecar(char *buf, size_t size, const char *ckpt)
 /* Read C.steady: 1 if it exists, is well formed, belongs to protocol time
  * `time` and fits n_max samples (arrays filled when `arr` is non-NULL: 7
  * arrays of n_max), else 0. */
-static inline int steady_read_sidecar(const char *ckpt, double time, int n_max, double *const *arr,
-                                      steady_state *st)
+static int steady_read_sidecar(const char *ckpt, double time, int n_max, double *const *arr,
+                               steady_state *st)
 {
   char path[4096], line[64];
   double ft;
@@ -250,9 +188,9 @@ out:
 }
 
 /* Write C.steady for the first st->k samples; 0 or -1 (message). */
-static inline int steady_write_sidecar(const char *ckpt, double time, int n_max,
-                                       double *const *arr, const steady_state *st,
-                                       const char *who)
+static int steady_write_sidecar(const char *ckpt, double time, int n_max,
+                                double *const *arr, const steady_state *st,
+                                const char *who)
 {
   char path[4096], tmp[4200];
   int j, a, bad;
@@ -283,7 +221,7 @@ static inline int steady_write_sidecar(const char *ckpt, double time, int n_max,
 }
 
 /* Remove C.steady (after the run, or when it is stale). */
-static inline void steady_remove_sidecar(const char *ckpt)
+static void steady_remove_sidecar(const char *ckpt)
 {
   char path[4096];
   if (ckpt && steady_sidecar(path, sizeof path, ckpt) == 0) remove(path);
@@ -292,8 +230,8 @@ static inline void steady_remove_sidecar(const char *ckpt)
 /* What a protocol loaded from checkpoint C holds: 2 a mid-shear state
  * (C.steady matches its time), 1 the prepared state (time = t_prepare;
  * a stale C.steady is removed), 0 neither (discard it and start over). */
-static inline int steady_checkpoint_state(const char *ckpt, double time, double t_prepare,
-                                          double dt, int n_max)
+static int steady_checkpoint_state(const char *ckpt, double time, double t_prepare,
+                                   double dt, int n_max)
 {
   steady_state st;
   if (steady_read_sidecar(ckpt, time, n_max, NULL, &st)) return 2;
@@ -301,7 +239,7 @@ static inline int steady_checkpoint_state(const char *ckpt, double time, double 
   return fabs(time - t_prepare) < 0.5 * dt ? 1 : 0;
 }
 
-static inline int steady_max_samples(const steady_options *o)
+static int steady_max_samples(const steady_options *o)
 {
   return (int)ceil((o->t_max + o->t_avg) / o->sample_dt) + 2;
 }
@@ -311,8 +249,8 @@ static inline int steady_max_samples(const steady_options *o)
  * 2 mid-shear) with *pr, *net set, or 0 with both NULL when there is
  * nothing usable (an unreadable or inconsistent checkpoint is noted on
  * stderr and ignored; `who` names the run). */
-static inline int steady_resume(const char *ckpt, const char *who, double t_prepare, double dt,
-                                const steady_options *so, vx_protocol **pr, vx_network **net)
+int steady_resume(const char *ckpt, const char *who, double t_prepare, double dt,
+                  const steady_options *so, vx_protocol **pr, vx_network **net)
 {
   FILE *f;
   int loaded;
@@ -340,7 +278,7 @@ static inline int steady_resume(const char *ckpt, const char *who, double t_prep
 }
 
 /* Mark `out` (n values) as a failed run at time t. */
-static inline void steady_failed(double *out, int n, double t)
+void steady_failed(double *out, int n, double t)
 {
   int i;
   for (i = 0; i < n; i++) out[i] = NAN;
@@ -352,9 +290,9 @@ static inline void steady_failed(double *out, int n, double t)
  * 1 tau (progress to `task` out of t_total), then save the prepared state
  * to the task's checkpoint. Returns 0 when prepared, 1 when the protocol
  * failed (recorded with steady_failed in task->result, note on stderr). */
-static inline int steady_prepare(vx_protocol *pr, fig_task *task, const char *who,
-                                 double t_prepare, double dt, double t_total,
-                                 const steady_options *so)
+int steady_prepare(vx_protocol *pr, fig_task *task, const char *who,
+                   double t_prepare, double dt, double t_total,
+                   const steady_options *so)
 {
   while (vx_protocol_time(pr) < t_prepare - 0.5 * dt) {
     double chunk = t_prepare - vx_protocol_time(pr);
@@ -381,9 +319,9 @@ static inline int steady_prepare(vx_protocol *pr, fig_task *task, const char *wh
  * t_before + (time since onset) of `t_total`. Returns 0 (also for a
  * failed protocol step: then steady_failed, with a note on stderr), or 1
  * with a message on stderr for other errors (`who` names the run). */
-static inline int steady_measure(vx_protocol *pr, vx_network *net, vx_box_mode mode, double rate,
-                                 const steady_options *o, fig_task *task, const char *ckpt,
-                                 double t_before, double t_total, const char *who, double *out)
+int steady_measure(vx_protocol *pr, vx_network *net, vx_box_mode mode, double rate,
+                   const steady_options *o, fig_task *task, const char *ckpt,
+                   double t_before, double t_total, const char *who, double *out)
 {
   int n_max = steady_max_samples(o), k0 = 0;
   double next_ckpt = o->ckpt_every, *arr[7];
@@ -563,5 +501,3 @@ done:
   free(buf);
   return rc;
 }
-
-#endif
