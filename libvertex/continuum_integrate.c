@@ -11,7 +11,7 @@
 /* ---- time integration (GSL odeiv2) --------------------------------- */
 
 vx_status vx_continuum_schedule_init(vx_continuum_schedule *schedule, vx_box_mode mode, double rate,
-                                double t_on, double t_off)
+                                     double t_on, double t_off)
 {
   vx_continuum_schedule s;
   vx_status st;

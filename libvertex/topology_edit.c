@@ -372,7 +372,7 @@ void vx__vertex_remove(vx_network *w, int v)
 }
 
 vx_status vx__bond_append(vx_network *w, int m, int n, int kx, int ky, double tension,
-                                 int *out)
+                          int *out)
 {
   vx_status st = vx__ensure(w, w->nv, w->nb + 1, w->nc, w->cell_start[w->nc]);
   size_t b = w->nb;

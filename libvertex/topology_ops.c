@@ -242,8 +242,8 @@ static vx_status vx__separating_force(const vx_network *w, int bn, double *sep)
 /* Test every split of vertex v of *work and apply the qualifying one with
  * the largest separating force. *done = 1 if a split was applied. */
 vx_status vx__try_split(vx_network **work, int v, const vx_topology_options *o,
-                               const vx_random *rng, double time, vx__evbuf *log,
-                               vx_event_counts *cnt, int *done)
+                        const vx_random *rng, double time, vx__evbuf *log,
+                        vx_event_counts *cnt, int *done)
 {
   vx_network *w = *work, *best = NULL;
   vx__tindex ix = {0};
@@ -503,7 +503,7 @@ static vx_status vx__split_edge(vx_network *w, const vx__tindex *ix, int e, doub
  * The daughter on the left of the new bond p -> q keeps index c, the other
  * is appended; both get fresh ids and c's K, A0, Gamma. */
 vx_status vx__op_divide(vx_network *w, size_t c, double angle, double tension,
-                               double time, vx_event *ev)
+                        double time, vx_event *ev)
 {
   vx__tindex ix = {0};
   vx_status st;
@@ -626,7 +626,7 @@ vx_status vx__op_divide(vx_network *w, size_t c, double angle, double tension,
  * is the run that the opposite turn gives back to m, turn and -turn undo
  * each other exactly. */
 vx_status vx__op_t1(vx_network *w, int b, int turn, double length, double time,
-                           vx_event *ev)
+                    vx_event *ev)
 {
   vx__tindex ix = {0};
   vx__merge_info mi;

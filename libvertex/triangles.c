@@ -78,7 +78,7 @@ vx_status vx__tri_build_tmp(vx_analyser *a, const vx_network *net)
 
 /* Make geom_tmp (on plan_tmp if @p new_plan) the current state. */
 void vx__tri_commit(vx_analyser *a, const vx_network *net, int new_plan, const double q[2],
-                       double w, size_t ninv)
+                    double w, size_t ninv)
 {
   if (new_plan) vx__swap_plans(&a->plan, &a->plan_tmp);
   vx__swap_geoms(&a->geom, &a->geom_tmp);

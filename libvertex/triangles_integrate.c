@@ -520,8 +520,8 @@ static void vx__first_order_step(size_t ntri, const double *e0, const double *e1
 /* Integrate the linear path from e0 to e1 over [0, 1] with the
  * analyser's scheme and nsub (coarse) sub-intervals. */
 vx_status vx__tri_integrate(vx__work *wk, const vx_analyser_options *o, int nsub,
-                               size_t ntri, const double *e0, const double *e1,
-                               const double q0[2], const double q1[2], vx__incr *acc)
+                            size_t ntri, const double *e0, const double *e1,
+                            const double q0[2], const double q1[2], vx__incr *acc)
 {
   int k;
   memset(acc, 0, sizeof *acc);
