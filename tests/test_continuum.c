@@ -1472,18 +1472,21 @@ static void test_acceptance5_no_abort(void)
   VXT_CHECK(gsl_set_error_handler(NULL) == NULL, "GSL's default error handler is still installed");
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_api),
+    VXT_CASE(test_formulas),
+    VXT_CASE(test_acceptance1_closed_forms),
+    VXT_CASE(test_acceptance1_expansions),
+    VXT_CASE(test_roots_complete),
+    VXT_CASE(test_acceptance2_stability),
+    VXT_CASE(test_fit_series),
+    VXT_CASE(test_fit_steady),
+    VXT_CASE(test_fit_reduced_and_stress),
+    VXT_CASE(test_acceptance4_figures),
+    VXT_CASE(test_acceptance5_no_abort),
+};
+
+int main(int argc, char **argv)
 {
-  test_api();
-  test_formulas();
-  test_acceptance1_closed_forms();
-  test_acceptance1_expansions();
-  test_roots_complete();
-  test_acceptance2_stability();
-  test_fit_series();
-  test_fit_steady();
-  test_fit_reduced_and_stress();
-  test_acceptance4_figures();
-  test_acceptance5_no_abort();
-  return vxt_finish("continuum");
+  return vxt_main(argc, argv, "continuum", cases, VXT_NCASES(cases));
 }

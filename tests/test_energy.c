@@ -191,11 +191,11 @@ static void check_stress(vx_network *net, const char *label)
             label, an[0], an[1], an[2], an[3], err, err / scale);
 }
 
-int main(void)
+/* Gradient, Hessian and stress of random passive networks in a
+ * rectangular, a skewed and a general affine box. */
+static void test_passive(void)
 {
-  static const double psis[3] = {0.0, 0.7, 2.0};
-  vx_tensor skew = {1.0, 0.35, 0.0, 1.0};     /* Lees-Edwards-like skew */
-  vx_tensor general = {1.1, 0.2, -0.15, 0.93}; /* a general affine box */
+  vx_tensor skew = {1.0, 0.35, 0.0, 1.0}; /* Lees-Edwards-like skew */
   char label[128];
   int k;
   for (k = 0; k < 3; k++) {
@@ -207,6 +207,16 @@ int main(void)
     check_stress(net, label);
     vx_network_destroy(net);
   }
+}
+
+/* The same with the active stress (paper Eq. 7) at three polarities. */
+static void test_active(void)
+{
+  static const double psis[3] = {0.0, 0.7, 2.0};
+  vx_tensor skew = {1.0, 0.35, 0.0, 1.0};
+  vx_tensor general = {1.1, 0.2, -0.15, 0.93}; /* a general affine box */
+  char label[128];
+  int k;
   for (k = 0; k < 3; k++) {
     vx_network *net = random_network(21 + (unsigned long long)k, 0.04, psis[k], k == 2 ? &general : &skew);
     snprintf(label, sizeof label, "active Sigma_a = 0.04, psi = %.2f", psis[k]);
@@ -215,5 +225,11 @@ int main(void)
     check_stress(net, label);
     vx_network_destroy(net);
   }
-  return vxt_finish("energy");
+}
+
+static const vxt_case cases[] = {VXT_CASE(test_passive), VXT_CASE(test_active)};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "energy", cases, VXT_NCASES(cases));
 }

@@ -357,14 +357,17 @@ static void test_overdamped_checkpoint(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_fire_collapse),
+    VXT_CASE(test_bfgs_roundoff),
+    VXT_CASE(test_newton_saddle),
+    VXT_CASE(test_overdamped_blowup),
+    VXT_CASE(test_large_shear_step),
+    VXT_CASE(test_glassy),
+    VXT_CASE(test_overdamped_checkpoint),
+};
+
+int main(int argc, char **argv)
 {
-  test_fire_collapse();
-  test_bfgs_roundoff();
-  test_newton_saddle();
-  test_overdamped_blowup();
-  test_large_shear_step();
-  test_glassy();
-  test_overdamped_checkpoint();
-  return vxt_finish("failure");
+  return vxt_main(argc, argv, "failure", cases, VXT_NCASES(cases));
 }

@@ -330,7 +330,9 @@ static void sweep(const char *name, long n, long stride, void (*inject)(long), c
             runs);
 }
 
-int main(void)
+/* A count run without injection, then every allocation of libvertex and
+ * of CHOLMOD failed in turn (every VX_FAULT_STRIDE-th). */
+static void test_sweeps(void)
 {
   const char *dir = getenv("TMPDIR");
   const char *env = getenv("VX_FAULT_STRIDE");
@@ -361,5 +363,11 @@ int main(void)
 
   sweep("libvertex", n_vx, stride, vx_fault_inject_alloc, dir);
   sweep("CHOLMOD", n_ss, stride, ss_inject, dir);
-  return vxt_finish("faults");
+}
+
+static const vxt_case cases[] = {VXT_CASE(test_sweeps)};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "faults", cases, VXT_NCASES(cases));
 }

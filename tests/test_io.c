@@ -66,13 +66,23 @@ static void expect_format(const char *buf, const char *what)
             vx_status_string(st), vx_last_error());
 }
 
-int main(void)
+/* The sample network written to io_sample.vxn and that file's text (the
+ * caller frees both; net may be NULL). */
+static char *sample_file(vx_network **net_out, size_t *n)
+{
+  vx_network *net = sample();
+  char *buf;
+  VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "write");
+  buf = slurp("io_sample.vxn", n);
+  if (net_out) *net_out = net;
+  else vx_network_destroy(net);
+  return buf;
+}
+
+static void test_roundtrip(void)
 {
   vx_network *net = sample(), *back;
-  size_t n, i, accepted = 0, rejected = 0;
-  char *buf;
-  vx_status st;
-
+  size_t i;
   VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "write");
   VXT_STATUS(vx_network_read(&back, "io_sample.vxn"), VX_OK, "read back");
   {
@@ -95,7 +105,16 @@ int main(void)
   }
   vx_network_destroy(back);
 
-  buf = slurp("io_sample.vxn", &n);
+  remove("io_sample.vxn");
+  vx_network_destroy(net);
+}
+
+static void test_truncations(void)
+{
+  vx_network *back;
+  size_t n, i, accepted = 0, rejected = 0;
+  char *buf = sample_file(NULL, &n);
+  vx_status st;
   /* every truncation is rejected with VX_ERR_FORMAT (never a crash),
    * except the one that only drops the final newline after "end" */
   for (i = 0; i < n; i++) {
@@ -110,6 +129,16 @@ int main(void)
             "all %zu truncations before the final newline rejected as VX_ERR_FORMAT (%zu "
             "rejected, %zu wrongly accepted)",
             n - 1, rejected, accepted);
+  free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_corruptions(void)
+{
+  vx_network *back;
+  size_t n, i;
+  char *buf = sample_file(NULL, &n);
+  vx_status st;
   /* single-byte corruption at every position: no crash, never a wrong
    * status; a corruption that keeps the file valid (e.g. a digit in a
    * comment) may be accepted */
@@ -132,6 +161,15 @@ int main(void)
                         "accepted ones valid (%zu bad)", n, bad);
     free(c);
   }
+  free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_targeted(void)
+{
+  vx_network *back;
+  size_t n;
+  char *buf = sample_file(NULL, &n);
   /* targeted corruptions */
   {
     char *e;
@@ -227,6 +265,14 @@ int main(void)
     }
   }
   free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_io_errors(void)
+{
+  vx_network *net, *back;
+  size_t n;
+  free(sample_file(&net, &n));
   /* I/O errors */
   back = (vx_network *)1;
   VXT_STATUS(vx_network_read(&back, "/nonexistent/dir/x.vxn"), VX_ERR_IO, "missing file");
@@ -257,5 +303,14 @@ int main(void)
   }
   remove("io_sample.vxn");
   vx_network_destroy(net);
-  return vxt_finish("io");
+}
+
+static const vxt_case cases[] = {
+    VXT_CASE(test_roundtrip), VXT_CASE(test_truncations), VXT_CASE(test_corruptions),
+    VXT_CASE(test_targeted),  VXT_CASE(test_io_errors),
+};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "io", cases, VXT_NCASES(cases));
 }

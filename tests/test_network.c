@@ -203,11 +203,14 @@ static void test_table1_and_box_modes(void)
             "box mode names; NULL for a value that is not a box mode");
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_table1_and_box_modes),
+    VXT_CASE(test_ground_state),
+    VXT_CASE(test_bad_input),
+    VXT_CASE(test_deform_clone),
+};
+
+int main(int argc, char **argv)
 {
-  test_table1_and_box_modes();
-  test_ground_state();
-  test_bad_input();
-  test_deform_clone();
-  return vxt_finish("network");
+  return vxt_main(argc, argv, "network", cases, VXT_NCASES(cases));
 }

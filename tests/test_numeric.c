@@ -351,12 +351,11 @@ static void bow_tie(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+static const vxt_case cases[] = {VXT_CASE(nonfinite), VXT_CASE(zero_area), VXT_CASE(bow_tie)};
+
+int main(int argc, char **argv)
 {
   const char *t = getenv("TMPDIR");
   snprintf(dir, sizeof dir, "%s", t && *t ? t : ".");
-  nonfinite();
-  zero_area();
-  bow_tie();
-  return vxt_finish("numeric");
+  return vxt_main(argc, argv, "numeric", cases, VXT_NCASES(cases));
 }

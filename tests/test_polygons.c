@@ -769,12 +769,15 @@ static void test_observables(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_rebuild),
+    VXT_CASE(test_matching),
+    VXT_CASE(test_bad_input),
+    VXT_CASE(test_shape),
+    VXT_CASE(test_observables),
+};
+
+int main(int argc, char **argv)
 {
-  test_rebuild();
-  test_matching();
-  test_bad_input();
-  test_shape();
-  test_observables();
-  return vxt_finish("polygons");
+  return vxt_main(argc, argv, "polygons", cases, VXT_NCASES(cases));
 }

@@ -219,9 +219,12 @@ static void test_checkpoint_with_captures(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_woodbury),
+    VXT_CASE(test_checkpoint_with_captures),
+};
+
+int main(int argc, char **argv)
 {
-  test_woodbury();
-  test_checkpoint_with_captures();
-  return vxt_finish("precond");
+  return vxt_main(argc, argv, "precond", cases, VXT_NCASES(cases));
 }

@@ -750,19 +750,28 @@ static void test_ou_step(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+/* The OU statistics at two time steps (the exact update at any dt). */
+static void test_ou_stats(void)
 {
-  test_options_0_1();
-  test_checkpoint_stop_bond_length();
-  test_substep_time();
-  test_observers();
-  test_options_setters();
-  test_ou_step();
-  test_checkpoint_topology();
   ou_stats(0.05, 400);
   ou_stats(0.001, 40);
-  test_pure_shear();
-  test_simple_shear();
-  test_checkpoint();
-  return vxt_finish("protocol");
+}
+
+static const vxt_case cases[] = {
+    VXT_CASE(test_options_0_1),
+    VXT_CASE(test_checkpoint_stop_bond_length),
+    VXT_CASE(test_substep_time),
+    VXT_CASE(test_observers),
+    VXT_CASE(test_options_setters),
+    VXT_CASE(test_ou_step),
+    VXT_CASE(test_checkpoint_topology),
+    VXT_CASE(test_ou_stats),
+    VXT_CASE(test_pure_shear),
+    VXT_CASE(test_simple_shear),
+    VXT_CASE(test_checkpoint),
+};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "protocol", cases, VXT_NCASES(cases));
 }

@@ -371,16 +371,19 @@ static void test_30x30_disordered(void)
   vx_network_destroy(b);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_disordered_start),
+    VXT_CASE(test_30x30_disordered),
+    VXT_CASE(test_second_collapse),
+    VXT_CASE(test_collapse),
+    VXT_CASE(test_quadratic),
+    VXT_CASE(test_30x30),
+    VXT_CASE(test_reuse),
+    VXT_CASE(test_bad_input),
+    VXT_CASE(test_not_converged),
+};
+
+int main(int argc, char **argv)
 {
-  test_disordered_start();
-  test_30x30_disordered();
-  test_second_collapse();
-  test_collapse();
-  test_quadratic();
-  test_30x30();
-  test_reuse();
-  test_bad_input();
-  test_not_converged();
-  return vxt_finish("solver");
+  return vxt_main(argc, argv, "solver", cases, VXT_NCASES(cases));
 }

@@ -91,7 +91,9 @@ static int same_file(const char *a, const char *b)
   return same;
 }
 
-int main(void)
+/* Two protocol runs one after the other and on two threads at once give
+ * bitwise the same results (no global mutable state). */
+static void test_two_threads(void)
 {
   const char *t = getenv("TMPDIR");
   const char *dir = t && *t ? t : ".";
@@ -130,5 +132,11 @@ int main(void)
     remove(seq[i].path);
     remove(par[i].path);
   }
-  return vxt_finish("threads");
+}
+
+static const vxt_case cases[] = {VXT_CASE(test_two_threads)};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "threads", cases, VXT_NCASES(cases));
 }

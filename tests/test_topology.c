@@ -1429,21 +1429,24 @@ static void test_atomicity(void)
   vx_network_destroy(copy);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_options),
+    VXT_CASE(test_forced_t1_reverse),
+    VXT_CASE(test_split_rule),
+    VXT_CASE(test_periodic),
+    VXT_CASE(test_extrusion),
+    VXT_CASE(test_division),
+    VXT_CASE(test_constant_cell_number),
+    VXT_CASE(test_class_reports),
+    VXT_CASE(test_gaussian_sampler),
+    VXT_CASE(test_collapsed_triangle),
+    VXT_CASE(test_atomicity),
+    VXT_CASE(test_fault_injection),
+    VXT_CASE(test_determinism),
+    VXT_CASE(test_stress),
+};
+
+int main(int argc, char **argv)
 {
-  test_options();
-  test_forced_t1_reverse();
-  test_split_rule();
-  test_periodic();
-  test_extrusion();
-  test_division();
-  test_constant_cell_number();
-  test_class_reports();
-  test_gaussian_sampler();
-  test_collapsed_triangle();
-  test_atomicity();
-  test_fault_injection();
-  test_determinism();
-  test_stress();
-  return vxt_finish("topology");
+  return vxt_main(argc, argv, "topology", cases, VXT_NCASES(cases));
 }

@@ -1388,22 +1388,25 @@ static void test_cost(void)
   vx_network_destroy(nb);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_single_triangle),
+    VXT_CASE(test_tiling),
+    VXT_CASE(test_whole_box),
+    VXT_CASE(test_affine),
+    VXT_CASE(test_t1_subcellular),
+    VXT_CASE(test_fig2_scene),
+    VXT_CASE(test_frames_same_topology),
+    VXT_CASE(test_frames_t1),
+    VXT_CASE(test_frames_division_extrusion),
+    VXT_CASE(test_protocol),
+    VXT_CASE(test_rollback),
+    VXT_CASE(test_protocol_retry),
+    VXT_CASE(test_errors),
+    VXT_CASE(test_closure),
+    VXT_CASE(test_cost),
+};
+
+int main(int argc, char **argv)
 {
-  test_single_triangle();
-  test_tiling();
-  test_whole_box();
-  test_affine();
-  test_t1_subcellular();
-  test_fig2_scene();
-  test_frames_same_topology();
-  test_frames_t1();
-  test_frames_division_extrusion();
-  test_protocol();
-  test_rollback();
-  test_protocol_retry();
-  test_errors();
-  test_closure();
-  test_cost();
-  return vxt_finish("triangles");
+  return vxt_main(argc, argv, "triangles", cases, VXT_NCASES(cases));
 }

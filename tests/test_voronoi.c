@@ -255,12 +255,15 @@ static void test_bad(void)
   VXT_CHECK(n == NULL, "nothing created");
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_bad),
+    VXT_CASE(test_box_and_seeds),
+    VXT_CASE(test_threads),
+    VXT_CASE(test_sizes),
+    VXT_CASE(test_raw),
+};
+
+int main(int argc, char **argv)
 {
-  test_bad();
-  test_box_and_seeds();
-  test_threads();
-  test_sizes();
-  test_raw();
-  return vxt_finish("voronoi");
+  return vxt_main(argc, argv, "voronoi", cases, VXT_NCASES(cases));
 }

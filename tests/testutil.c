@@ -2,6 +2,7 @@
 
 #include <stdarg.h>
 #include <stdlib.h>
+#include <string.h>
 
 int vxt_failures = 0;
 int vxt_checks = 0;
@@ -52,4 +53,78 @@ double vxt_normal(vxt_rng *r)
   double u1 = vxt_uniform(r), u2 = vxt_uniform(r);
   if (u1 < 1e-300) u1 = 1e-300;
   return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+/* The registered name of a case: its function name without "test_". */
+static const char *vxt_case_name(const vxt_case *c)
+{
+  return strncmp(c->name, "test_", 5) == 0 ? c->name + 5 : c->name;
+}
+
+/* 1 if NAME is a prefix of the name of case c. */
+static int vxt_selects(const char *name, const vxt_case *c)
+{
+  return strncmp(vxt_case_name(c), name, strlen(name)) == 0;
+}
+
+static void vxt_usage(FILE *f, const char *prog, const vxt_case *cases, size_t n)
+{
+  size_t i;
+  fprintf(f, "usage: %s [-l] [-s NAME]...\n"
+             "  (no option)  run every case\n"
+             "  -l           list the cases\n"
+             "  -s NAME      run the case NAME (exact name), else the cases whose names start\n"
+             "               with NAME\n"
+             "cases:",
+          prog);
+  for (i = 0; i < n; i++) fprintf(f, " %s", vxt_case_name(&cases[i]));
+  fprintf(f, "\n");
+}
+
+int vxt_main(int argc, char **argv, const char *suite, const vxt_case *cases, size_t n)
+{
+  const char *prog = argc > 0 ? argv[0] : suite;
+  unsigned char *run = calloc(n ? n : 1, 1);
+  size_t i;
+  int k, selected = 0, rc;
+  if (!run) {
+    fprintf(stderr, "%s: out of memory\n", prog);
+    return 2;
+  }
+  for (k = 1; k < argc; k++) {
+    if (!strcmp(argv[k], "-l")) {
+      for (i = 0; i < n; i++) printf("%s\n", vxt_case_name(&cases[i]));
+      free(run);
+      return 0;
+    }
+    if (!strcmp(argv[k], "-s") && k + 1 < argc) {
+      const char *name = argv[++k];
+      int any = 0;
+      for (i = 0; i < n; i++) /* an exact name selects that case alone */
+        if (!strcmp(vxt_case_name(&cases[i]), name)) run[i] = 1, any = 1;
+      for (i = 0; i < n && !any; i++)
+        if (vxt_selects(name, &cases[i])) run[i] = 1, any = 1;
+      if (!any) {
+        fprintf(stderr, "%s: no case named %s\n", prog, name);
+        vxt_usage(stderr, prog, cases, n);
+        free(run);
+        return 2;
+      }
+      selected = 1;
+      continue;
+    }
+    vxt_usage(strcmp(argv[k], "-h") && strcmp(argv[k], "--help") ? stderr : stdout, prog, cases,
+              n);
+    free(run);
+    return strcmp(argv[k], "-h") && strcmp(argv[k], "--help") ? 2 : 0;
+  }
+  for (i = 0; i < n; i++) {
+    if (selected && !run[i]) continue;
+    printf("== %s: %s\n", suite, vxt_case_name(&cases[i]));
+    fflush(stdout);
+    cases[i].fn();
+  }
+  free(run);
+  rc = vxt_finish(suite);
+  return rc;
 }

@@ -28,6 +28,29 @@ void vxt_status(vx_status st, vx_status expected, const char *file, int line, co
 /* Prints "N passed, M failed" and returns the exit code. */
 int vxt_finish(const char *suite);
 
+/* The cases of a test program, each runnable alone (tests/README.md):
+ *   test_topology            every case, in order
+ *   test_topology -l         list the case names
+ *   test_topology -s NAME    only the case named NAME; if no case has that
+ *                            exact name, the cases whose names start with
+ *                            NAME (-s may be repeated)
+ * A case is a function without arguments that reports through the checks
+ * above and leaves no state that another case needs. VXT_CASE(test_merge)
+ * registers test_merge under the name "merge" (a leading "test_" is
+ * dropped). */
+typedef void (*vxt_case_fn)(void);
+typedef struct {
+  const char *name;
+  vxt_case_fn fn;
+} vxt_case;
+#define VXT_CASE(fn) {#fn, fn}
+#define VXT_NCASES(cases) (sizeof(cases) / sizeof((cases)[0]))
+
+/* Run the cases argv selects (above), then vxt_finish(suite). Exit code:
+ * 0 all passed, 1 a check failed, 2 bad arguments (unknown option, or a
+ * NAME that selects no case). */
+int vxt_main(int argc, char **argv, const char *suite, const vxt_case *cases, size_t n);
+
 /* Deterministic uniform [0,1) and normal random numbers for tests. */
 typedef struct { unsigned long long s; } vxt_rng;
 double vxt_uniform(vxt_rng *r);
