@@ -1,33 +1,17 @@
 /* Work function, analytic gradient and Hessian, virial stress
  * (physics.md sections 2-3; paper Eqs. 1 and 7). */
 #include "energy.h"
+#include "geometry.h"
 
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Area and perimeter of cell c from its edge vectors (shoelace relative to
- * the first vertex). */
-static void vx__cell_AL(const vx_network *net, size_t c, double *A, double *L)
-{
-  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-  double rx = 0, ry = 0, a = 0, p = 0, l[2];
-  for (k = 0; k < n; k++) {
-    vx__edge_vector(net, net->cell_edge[s + k], l);
-    a += rx * l[1] - l[0] * ry;
-    p += sqrt(l[0] * l[0] + l[1] * l[1]);
-    rx += l[0];
-    ry += l[1];
-  }
-  *A = 0.5 * a;
-  *L = p;
-}
-
 double vx__cell_energy(const vx_network *net, size_t c, double *area)
 {
   double A, L;
-  vx__cell_AL(net, c, &A, &L);
+  vx__cell_area_perimeter(net, c, &A, &L);
   if (area) *area = A;
   /* paper Eq. 1: area elasticity and perimeter contractility */
   return 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
@@ -79,7 +63,7 @@ double vx__energy_gradient(const vx_network *net, double *g)
   for (c = 0; c < net->nc; c++) {
     size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
     double A, L, cA, cL, lp[2], lk[2], ep[2], lpn;
-    vx__cell_AL(net, c, &A, &L);
+    vx__cell_area_perimeter(net, c, &A, &L);
     W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
          0.5 * net->cGamma[c] * L * L;
     cA = net->cK[c] * (A - net->cA0[c]);
@@ -304,7 +288,7 @@ double vx__cell_block(const vx_network *net, size_t c, int gauss_newton, double 
   size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k, a, bb, N = 2 * n;
   double A, L, K = net->cK[c], Gm = net->cGamma[c], cA, cL, lp[2], lk[2], ep[2], lpn, W;
   double *dL = dA + N;
-  vx__cell_AL(net, c, &A, &L);
+  vx__cell_area_perimeter(net, c, &A, &L);
   /* paper Eq. 1: area elasticity and perimeter contractility */
   W = 0.5 * K * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * Gm * L * L;
   cA = K * (A - net->cA0[c]);
@@ -475,7 +459,7 @@ void vx__stress(const vx_network *net, double s[4])
   for (c = 0; c < net->nc; c++) {
     size_t st = net->cell_start[c], n = net->cell_start[c + 1] - st;
     double A, L;
-    vx__cell_AL(net, c, &A, &L);
+    vx__cell_area_perimeter(net, c, &A, &L);
     iso += net->cK[c] * (A - net->cA0[c]) * A;
     /* perimeter term: Gamma_a L_a sum_{edges of a} l_i l_j / l */
     for (k = 0; k < n; k++) {

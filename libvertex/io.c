@@ -186,6 +186,30 @@ static vx_status vx__check_unique(const long *ids, size_t n, const char *what)
   return st;
 }
 
+/* The double attributes of item i of kind k (the fields with a file name,
+ * in table order) after its structure columns. */
+static void vx__print_attributes(FILE *f, const vx_network *net, vx__field_kind k, size_t i)
+{
+  size_t j;
+  for (j = 0; j < vx__network_field_count; j++) {
+    const vx__field *fl = &vx__network_fields[j];
+    if (fl->kind == k && fl->file) fprintf(f, " %a", ((const double *)vx__field_data(net, fl))[i]);
+  }
+}
+
+static vx_status vx__read_attributes(vx_reader *r, vx_network *net, vx__field_kind k, size_t i)
+{
+  size_t j;
+  vx_status st;
+  for (j = 0; j < vx__network_field_count; j++) {
+    const vx__field *fl = &vx__network_fields[j];
+    if (fl->kind != k || !fl->file) continue;
+    if ((st = vx__read_double(r, fl->file, &((double *)vx__field_data(net, fl))[i])) != VX_OK)
+      return st;
+  }
+  return VX_OK;
+}
+
 vx_status vx__network_parse(vx_reader *r, vx_network **out)
 {
   vx_network *net = NULL;
@@ -257,7 +281,7 @@ vx_status vx__network_parse(vx_reader *r, vx_network **out)
         (st = vx__read_long(r, "bond end vertex", 0, (long)nv - 1, &b)) != VX_OK ||
         (st = vx__read_long(r, "bond shift kx", -VX_MAX_SHIFT, VX_MAX_SHIFT, &kx)) != VX_OK ||
         (st = vx__read_long(r, "bond shift ky", -VX_MAX_SHIFT, VX_MAX_SHIFT, &ky)) != VX_OK ||
-        (st = vx__read_double(r, "bond tension", &net->tension[i])) != VX_OK)
+        (st = vx__read_attributes(r, net, VX__PER_BOND, i)) != VX_OK)
       goto fail;
     net->bond_v[2 * i] = (int)a;
     net->bond_v[2 * i + 1] = (int)b;
@@ -276,9 +300,7 @@ vx_status vx__network_parse(vx_reader *r, vx_network **out)
     long id, e;
     size_t ns;
     if ((st = vx__read_long(r, "cell id", 0, nci - 1, &id)) != VX_OK ||
-        (st = vx__read_double(r, "cell K", &net->cK[i])) != VX_OK ||
-        (st = vx__read_double(r, "cell A0", &net->cA0[i])) != VX_OK ||
-        (st = vx__read_double(r, "cell Gamma", &net->cGamma[i])) != VX_OK ||
+        (st = vx__read_attributes(r, net, VX__PER_CELL, i)) != VX_OK ||
         (st = vx__read_size(r, "cell side count", 2 * nb - ne, &ns)) != VX_OK)
       goto fail;
     if (!(net->cK[i] >= 0) || !(net->cA0[i] > 0) || !(net->cGamma[i] >= 0)) {
@@ -337,13 +359,18 @@ vx_status vx__network_print(FILE *f, const vx_network *net)
   for (i = 0; i < net->nv; i++)
     fprintf(f, "%ld %a %a\n", net->vid[i], net->pos[2 * i], net->pos[2 * i + 1]);
   fprintf(f, "bonds %zu\n", net->nb);
-  for (i = 0; i < net->nb; i++)
-    fprintf(f, "%d %d %d %d %a\n", net->bond_v[2 * i], net->bond_v[2 * i + 1],
-            net->bond_k[2 * i], net->bond_k[2 * i + 1], net->tension[i]);
+  for (i = 0; i < net->nb; i++) {
+    fprintf(f, "%d %d %d %d", net->bond_v[2 * i], net->bond_v[2 * i + 1], net->bond_k[2 * i],
+            net->bond_k[2 * i + 1]);
+    vx__print_attributes(f, net, VX__PER_BOND, i);
+    fputc('\n', f);
+  }
   fprintf(f, "cells %zu\n", net->nc);
   for (i = 0; i < net->nc; i++) {
     size_t s = net->cell_start[i], n = net->cell_start[i + 1] - s;
-    fprintf(f, "%ld %a %a %a %zu", net->cid[i], net->cK[i], net->cA0[i], net->cGamma[i], n);
+    fprintf(f, "%ld", net->cid[i]);
+    vx__print_attributes(f, net, VX__PER_CELL, i);
+    fprintf(f, " %zu", n);
     for (k = 0; k < n; k++) {
       int e = net->cell_edge[s + k];
       fprintf(f, " %d", VX_EDGE_REV(e) ? -(VX_EDGE_BOND(e) + 1) : VX_EDGE_BOND(e) + 1);

@@ -3,6 +3,7 @@ vx_sources = files(
   'boxmode.c',
   'alloc.c',
   'network.c',
+  'geometry.c',
   'energy.c',
   'io.c',
   'newton.c',

@@ -1,9 +1,11 @@
 /* The network state: construction, copies, accessors, affine maps, the
  * hexagonal ground state and the invariant check (physics.md sections 1, 4). */
+#include "geometry.h"
 #include "network_internal.h"
 #include "vertex/topology.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 /* Relative tolerance of the tiling check sum_a A_a = det h: the sum of
@@ -45,19 +47,67 @@ vx_status vx__mechanics_validate(const vx_mechanics *m)
   return VX_OK;
 }
 
+#define VX__F(kind, field, per, file) \
+  {kind, offsetof(struct vx_network, field), sizeof *((struct vx_network *)0)->field, per, file}
+
+const vx__field vx__network_fields[] = {
+    VX__F(VX__PER_VERTEX, pos, 2, NULL),
+    VX__F(VX__PER_VERTEX, vid, 1, NULL),
+    VX__F(VX__PER_BOND, bond_v, 2, NULL),
+    VX__F(VX__PER_BOND, bond_k, 2, NULL),
+    VX__F(VX__PER_BOND, tension, 1, "bond tension"),
+    VX__F(VX__CELL_CSR, cell_start, 1, NULL),
+    VX__F(VX__PER_EDGE, cell_edge, 1, NULL),
+    VX__F(VX__PER_CELL, cK, 1, "cell K"),
+    VX__F(VX__PER_CELL, cA0, 1, "cell A0"),
+    VX__F(VX__PER_CELL, cGamma, 1, "cell Gamma"),
+    VX__F(VX__PER_CELL, cid, 1, NULL),
+};
+const size_t vx__network_field_count = sizeof vx__network_fields / sizeof vx__network_fields[0];
+
+#undef VX__F
+
+void vx__fields_copy_item(vx_network *net, vx__field_kind k, size_t to, size_t from)
+{
+  size_t i;
+  for (i = 0; i < vx__network_field_count; i++) {
+    const vx__field *f = &vx__network_fields[i];
+    size_t n = f->size * f->per;
+    char *a = vx__field_data(net, f);
+    if (f->kind == k) memmove(a + to * n, a + from * n, n);
+  }
+}
+
+void vx__fields_clear_item(vx_network *net, vx__field_kind k, size_t i)
+{
+  size_t j;
+  for (j = 0; j < vx__network_field_count; j++) {
+    const vx__field *f = &vx__network_fields[j];
+    size_t n = f->size * f->per;
+    if (f->kind == k) memset(vx__field_data(net, f) + i * n, 0, n);
+  }
+}
+
+/* Items of kind k in net (the CSR has one more entry than cells). */
+static size_t vx__field_items(const vx_network *net, vx__field_kind k)
+{
+  switch (k) {
+  case VX__PER_VERTEX: return net->nv;
+  case VX__PER_BOND: return net->nb;
+  case VX__PER_CELL: return net->nc;
+  case VX__CELL_CSR: return net->nc + 1;
+  default: return net->cell_start[net->nc];
+  }
+}
+
 static void vx__network_free_arrays(vx_network *net)
 {
-  vx__free(net->pos);
-  vx__free(net->vid);
-  vx__free(net->bond_v);
-  vx__free(net->bond_k);
-  vx__free(net->tension);
-  vx__free(net->cell_start);
-  vx__free(net->cell_edge);
-  vx__free(net->cK);
-  vx__free(net->cA0);
-  vx__free(net->cGamma);
-  vx__free(net->cid);
+  size_t i;
+  for (i = 0; i < vx__network_field_count; i++) {
+    void **a = (void **)((char *)net + vx__network_fields[i].offset);
+    vx__free(*a);
+    *a = NULL;
+  }
   vx__event_log_free(&net->log);
 }
 
@@ -68,41 +118,41 @@ void vx_network_destroy(vx_network *net)
   vx__free(net);
 }
 
-/* Grow one array to n elements of size sz (no-op when cap >= n). */
-static int vx__grow(void **p, size_t n, size_t sz)
+/* Grow every array of kind k to hold n items (n + 1 for the CSR). */
+static int vx__fields_grow(vx_network *net, vx__field_kind k, size_t n)
 {
-  void *q = vx__realloc_array(*p, n ? n : 1, sz);
-  if (!q) return 0;
-  *p = q;
+  size_t i;
+  for (i = 0; i < vx__network_field_count; i++) {
+    const vx__field *f = &vx__network_fields[i];
+    size_t m = (f->kind == VX__CELL_CSR ? n + 1 : n) * f->per;
+    void **a = (void **)((char *)net + f->offset), *q;
+    if (f->kind != k && !(k == VX__PER_CELL && f->kind == VX__CELL_CSR)) continue;
+    q = vx__realloc_array(*a, m ? m : 1, f->size);
+    if (!q) return 0;
+    *a = q;
+  }
   return 1;
 }
 
 vx_status vx__network_reserve(vx_network *net, size_t nv, size_t nb, size_t nc, size_t ne)
 {
   if (nv > net->cap_v) {
-    if (!vx__grow((void **)&net->pos, 2 * nv, sizeof(double)) ||
-        !vx__grow((void **)&net->vid, nv, sizeof(long)))
+    if (!vx__fields_grow(net, VX__PER_VERTEX, nv))
       return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu vertices", nv);
     net->cap_v = nv;
   }
   if (nb > net->cap_b) {
-    if (!vx__grow((void **)&net->bond_v, 2 * nb, sizeof(int)) ||
-        !vx__grow((void **)&net->bond_k, 2 * nb, sizeof(int)) ||
-        !vx__grow((void **)&net->tension, nb, sizeof(double)))
+    if (!vx__fields_grow(net, VX__PER_BOND, nb))
       return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu bonds", nb);
     net->cap_b = nb;
   }
   if (nc > net->cap_c) {
-    if (!vx__grow((void **)&net->cell_start, nc + 1, sizeof(size_t)) ||
-        !vx__grow((void **)&net->cK, nc, sizeof(double)) ||
-        !vx__grow((void **)&net->cA0, nc, sizeof(double)) ||
-        !vx__grow((void **)&net->cGamma, nc, sizeof(double)) ||
-        !vx__grow((void **)&net->cid, nc, sizeof(long)))
+    if (!vx__fields_grow(net, VX__PER_CELL, nc))
       return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu cells", nc);
     net->cap_c = nc;
   }
   if (ne > net->cap_e) {
-    if (!vx__grow((void **)&net->cell_edge, ne, sizeof(int)))
+    if (!vx__fields_grow(net, VX__PER_EDGE, ne))
       return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu cell edges", ne);
     net->cap_e = ne;
   }
@@ -130,7 +180,7 @@ vx_status vx_network_clone(vx_network **out, const vx_network *net)
 {
   vx_network *c;
   vx_status st;
-  size_t ne;
+  size_t ne, k;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_clone: out is NULL");
   *out = NULL;
   if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_network_clone: net is NULL");
@@ -142,17 +192,11 @@ vx_status vx_network_clone(vx_network **out, const vx_network *net)
   c->nv = net->nv;
   c->nb = net->nb;
   c->nc = net->nc;
-  memcpy(c->pos, net->pos, 2 * net->nv * sizeof(double));
-  memcpy(c->vid, net->vid, net->nv * sizeof(long));
-  memcpy(c->bond_v, net->bond_v, 2 * net->nb * sizeof(int));
-  memcpy(c->bond_k, net->bond_k, 2 * net->nb * sizeof(int));
-  memcpy(c->tension, net->tension, net->nb * sizeof(double));
-  memcpy(c->cell_start, net->cell_start, (net->nc + 1) * sizeof(size_t));
-  memcpy(c->cell_edge, net->cell_edge, ne * sizeof(int));
-  memcpy(c->cK, net->cK, net->nc * sizeof(double));
-  memcpy(c->cA0, net->cA0, net->nc * sizeof(double));
-  memcpy(c->cGamma, net->cGamma, net->nc * sizeof(double));
-  memcpy(c->cid, net->cid, net->nc * sizeof(long));
+  for (k = 0; k < vx__network_field_count; k++) {
+    const vx__field *f = &vx__network_fields[k];
+    size_t n = vx__field_items(net, f->kind) * f->per * f->size;
+    if (n) memcpy(vx__field_data(c, f), vx__field_data(net, f), n);
+  }
   c->next_cell_id = net->next_cell_id;
   c->next_vertex_id = net->next_vertex_id;
   c->topology_version = net->topology_version;
@@ -308,29 +352,6 @@ size_t vx__cell_polygon(const vx_network *net, size_t c, int *verts, double *xy)
   return n;
 }
 
-double vx__polygon_area(size_t n, const double *xy)
-{
-  /* shoelace, CCW positive (physics.md section 2) */
-  double a = 0;
-  size_t k;
-  for (k = 0; k < n; k++) {
-    size_t j = (k + 1 == n) ? 0 : k + 1;
-    a += xy[2 * k] * xy[2 * j + 1] - xy[2 * j] * xy[2 * k + 1];
-  }
-  return 0.5 * a;
-}
-
-double vx__polygon_perimeter(size_t n, const double *xy)
-{
-  double p = 0;
-  size_t k;
-  for (k = 0; k < n; k++) {
-    size_t j = (k + 1 == n) ? 0 : k + 1;
-    p += hypot(xy[2 * j] - xy[2 * k], xy[2 * j + 1] - xy[2 * k + 1]);
-  }
-  return p;
-}
-
 size_t vx__max_sides(const vx_network *net)
 {
   size_t c, m = 0;
@@ -341,34 +362,17 @@ size_t vx__max_sides(const vx_network *net)
   return m;
 }
 
-/* Area of cell c computed edge by edge, with no scratch polygon: the
- * shoelace sum over unwrapped vertices relative to the first vertex. */
-static double vx__cell_area_direct(const vx_network *net, size_t c, double *perimeter)
-{
-  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-  double rx = 0, ry = 0, a = 0, p = 0, l[2];
-  for (k = 0; k < n; k++) {
-    vx__edge_vector(net, net->cell_edge[s + k], l);
-    a += rx * (ry + l[1]) - (rx + l[0]) * ry;
-    p += hypot(l[0], l[1]);
-    rx += l[0];
-    ry += l[1];
-  }
-  if (perimeter) *perimeter = p;
-  return 0.5 * a;
-}
-
 double vx_network_cell_area(const vx_network *net, size_t c)
 {
   if (!net || c >= net->nc) return NAN;
-  return vx__cell_area_direct(net, c, NULL);
+  return vx__cell_area(net, c);
 }
 
 double vx_network_cell_perimeter(const vx_network *net, size_t c)
 {
-  double p;
+  double a, p;
   if (!net || c >= net->nc) return NAN;
-  vx__cell_area_direct(net, c, &p);
+  vx__cell_area_perimeter(net, c, &a, &p);
   return p;
 }
 
@@ -419,7 +423,6 @@ size_t vx_network_cell_polygon(const vx_network *net, size_t c, size_t cap, size
 
 double vx_network_bond(const vx_network *net, size_t b, size_t *m, size_t *n, int shift[2])
 {
-  double l[2];
   if (!net || b >= net->nb) return NAN;
   if (m) *m = (size_t)net->bond_v[2 * b];
   if (n) *n = (size_t)net->bond_v[2 * b + 1];
@@ -427,8 +430,7 @@ double vx_network_bond(const vx_network *net, size_t b, size_t *m, size_t *n, in
     shift[0] = net->bond_k[2 * b];
     shift[1] = net->bond_k[2 * b + 1];
   }
-  vx__bond_vector(net, (int)b, l);
-  return hypot(l[0], l[1]);
+  return vx__bond_length(net, b);
 }
 
 vx_status vx_network_deform(vx_network *net, const vx_tensor *F)
@@ -462,7 +464,7 @@ vx_status vx_network_deform(vx_network *net, const vx_tensor *F)
   /* An affine map with det F > 0 cannot invert a cell; the check guards
    * against round-off on nearly degenerate cells. */
   for (c = 0; c < net->nc; c++) {
-    double a = vx__cell_area_direct(net, c, NULL);
+    double a = vx__cell_area(net, c);
     if (!(a > 0)) {
       memcpy(net->pos, old, 2 * net->nv * sizeof(double));
       memcpy(net->h, h, sizeof h);
@@ -730,7 +732,7 @@ vx_status vx__network_check(const vx_network *net)
                     net->cid[c], sx, sy);
       goto done;
     }
-    a = vx__cell_area_direct(net, c, NULL);
+    a = vx__cell_area(net, c);
     if (!(a > 0)) {
       st = vx__fail(a == a ? VX_ERR_TOPOLOGY : VX_ERR_NUMERIC,
                     "cell %zu (id %ld) has non-positive area %g (inverted or degenerate)", c,

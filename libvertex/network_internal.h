@@ -49,6 +49,44 @@ struct vx_network {
   vx__event_log log;
 };
 
+/* The network's arrays, declared once (network.c, vx__network_fields):
+ * allocation, growth, copies, the elementary edits of the topology module
+ * (append, remove) and the file format iterate this table, so an array
+ * added to struct vx_network and to the table is allocated, copied, moved
+ * and freed everywhere. What an element belongs to: */
+typedef enum vx__field_kind {
+  VX__PER_VERTEX, /* nv items: pos (2 each), vid */
+  VX__PER_BOND,   /* nb items: bond_v, bond_k (2 each), tension */
+  VX__PER_CELL,   /* nc items: the per-cell attributes cK, cA0, cGamma and cid */
+  VX__CELL_CSR,   /* nc + 1 items: cell_start (offsets, not an attribute) */
+  VX__PER_EDGE    /* cell_start[nc] items: cell_edge */
+} vx__field_kind;
+
+typedef struct vx__field {
+  vx__field_kind kind;
+  size_t offset;    /* offsetof(struct vx_network, the array's pointer) */
+  size_t size;      /* bytes of one element */
+  size_t per;       /* elements per item (2 for positions, bond ends and shifts) */
+  const char *file; /* a double attribute written (%a) and read in this table's
+                       order after the item's structure columns of the file
+                       format (docs/file-format.md), with this name in
+                       messages; NULL for the structure itself */
+} vx__field;
+
+extern const vx__field vx__network_fields[];
+extern const size_t vx__network_field_count;
+
+/* The array of field f in net (as a pointer to its first byte). */
+static inline char *vx__field_data(const vx_network *net, const vx__field *f)
+{
+  return *(char *const *)((const char *)net + f->offset);
+}
+
+/* Copy item `from` of every field of kind k onto item `to` (within net). */
+void vx__fields_copy_item(vx_network *net, vx__field_kind k, size_t to, size_t from);
+/* Zero item i of every field of kind k. */
+void vx__fields_clear_item(vx_network *net, vx__field_kind k, size_t i);
+
 /* Start vertex of edge e (as traversed) and its unwrapped vector. */
 static inline int vx__edge_from(const vx_network *net, int e)
 {
@@ -82,10 +120,6 @@ static inline void vx__edge_vector(const vx_network *net, int e, double l[2])
 /* Unwrapped polygon of cell c: xy[2k], xy[2k+1] for k < n, verts[k] the
  * vertex indices (either may be NULL). Returns n. */
 size_t vx__cell_polygon(const vx_network *net, size_t c, int *verts, double *xy);
-
-/* Signed area and perimeter of an unwrapped polygon (shoelace). */
-double vx__polygon_area(size_t n, const double *xy);
-double vx__polygon_perimeter(size_t n, const double *xy);
 
 /* Largest number of sides of any cell. */
 size_t vx__max_sides(const vx_network *net);

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "energy.h"
+#include "geometry.h"
 #include "internal.h"
 #include "solver_internal.h"
 
@@ -36,19 +37,6 @@
  * step (gradient descent with h/xi < 2/lambda_max never increases W beyond
  * round-off, ~1e-16 |W|). */
 #define VX_OD_ENERGY_RISE 1e-9
-
-static double vx__min_bond_length(const vx_network *net)
-{
-  size_t b;
-  double l[2], m = INFINITY;
-  for (b = 0; b < net->nb; b++) {
-    double d;
-    vx__bond_vector(net, (int)b, l);
-    d = l[0] * l[0] + l[1] * l[1];
-    if (d < m) m = d;
-  }
-  return sqrt(m);
-}
 
 vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, double duration,
                                    double l_stop, double a_stop, double *advanced, int *stopped,
@@ -81,7 +69,7 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
   }
   /* a bond or cell already below its threshold on entry (the topology step
    * could not resolve it) must not stop every integration */
-  lmin = vx__min_bond_length(net);
+  lmin = vx__min_bond_length(net, NULL);
   if (l_stop > 0 && lmin < l_stop) l_stop = 0;
   amin = vx__min_cell_area(net, &cmin);
   if (!(amin > 0)) {
@@ -96,7 +84,8 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
   for (i = 0; i < net->nb; i++)
     if (fabs(net->tension[i]) > lam) lam = fabs(net->tension[i]);
   for (c_ = 0; c_ < net->nc; c_++) {
-    double G = net->cGamma ? net->cGamma[c_] : net->mech.Gamma, L = vx_network_cell_perimeter(net, c_);
+    double G = net->cGamma ? net->cGamma[c_] : net->mech.Gamma, A, L;
+    vx__cell_area_perimeter(net, c_, &A, &L);
     if (G > gam) gam = G;
     if (L > per) per = L;
   }
@@ -153,7 +142,7 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
     W = Wnew;
     t = last ? duration : t + hk;
     rs.iterations++;
-    lmin = vx__min_bond_length(net);
+    lmin = vx__min_bond_length(net, NULL);
     if ((l_stop > 0 && lmin < l_stop) || (a_stop > 0 && amin < a_stop)) {
       if (l_stop > 0 && lmin < l_stop) rs.short_bond = vx__short_bond(net, l_stop);
       if (t < duration) *stopped = 1;

@@ -1,6 +1,7 @@
 /* Cell shape observables: area, perimeter, shape index P / sqrt(A),
  * area-weighted centroid and the cell elongation of the triangle method
  * (shared/design/triangles.md 2.1 and 2.3; docs/polygons-vtk.md). */
+#include "geometry.h"
 #include "shape.h"
 #include "vertex/protocol.h"
 
@@ -13,7 +14,7 @@
 int vx__cell_shape_of(const vx_network *net, size_t c, vx__cell_shape *out)
 {
   size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-  double rx = 0, ry = 0, a2 = 0, p = 0, cx = 0, cy = 0, l[2];
+  double rx = 0, ry = 0, a2 = 0, cx = 0, cy = 0, l[2];
   double wq[2] = {0, 0}, first[2];
   int v0 = vx__edge_from(net, net->cell_edge[s]);
   for (k = 0; k < n; k++) {
@@ -24,14 +25,14 @@ int vx__cell_shape_of(const vx_network *net, size_t c, vx__cell_shape *out)
     a2 += cross;
     cx += (2 * rx + l[0]) * cross;
     cy += (2 * ry + l[1]) * cross;
-    p += hypot(l[0], l[1]);
     rx += l[0];
     ry += l[1];
   }
   first[0] = net->pos[2 * v0];
   first[1] = net->pos[2 * v0 + 1];
-  out->area = 0.5 * a2;
-  out->perimeter = p;
+  /* area and perimeter of the geometry unit (the energy's); the sums above
+   * weight the centroid */
+  vx__cell_area_perimeter(net, c, &out->area, &out->perimeter);
   if (!(out->area > 0)) {
     out->centroid[0] = out->centroid[1] = out->q[0] = out->q[1] = NAN;
     return 0;
@@ -52,9 +53,9 @@ int vx__cell_shape_of(const vx_network *net, size_t c, vx__cell_shape *out)
     rx += l[0];
     ry += l[1];
   }
-  /* the subcellular triangles' areas sum to the cell area */
-  out->q[0] = wq[0] / out->area;
-  out->q[1] = wq[1] / out->area;
+  /* the subcellular triangles' areas sum to the cell area, 0.5 a2 */
+  out->q[0] = wq[0] / (0.5 * a2);
+  out->q[1] = wq[1] / (0.5 * a2);
   out->centroid[0] = first[0] + cx;
   out->centroid[1] = first[1] + cy;
   return 1;

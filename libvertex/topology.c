@@ -9,6 +9,7 @@
  * works on one more copy that replaces the caller's state only when the
  * whole pass succeeded. So a rejected operation or a failure (out of
  * memory, bad random number) never leaves a half-changed network. */
+#include "geometry.h"
 #include "topology_edit.h"
 
 #include <math.h>
@@ -82,13 +83,6 @@ const char *vx_event_type_name(vx_event_type type)
 /* ---------------------------------------------------------------------- */
 /* One pass                                                                 */
 
-static double vx__bond_length(const vx_network *w, int b)
-{
-  double l[2];
-  vx__bond_vector(w, b, l);
-  return hypot(l[0], l[1]);
-}
-
 /* Skip lists of one pass (operations found impossible), by stable id. */
 typedef struct vx__skip {
   long *id;      /* 2 n ids: (cell id, 0) or the vertex ids of a bond */
@@ -148,7 +142,7 @@ static size_t vx__smallest_cell(const vx_network *w, double amin, const vx__skip
 {
   size_t c, best = w->nc;
   for (c = 0; c < w->nc; c++) {
-    double a = vx_network_cell_area(w, c);
+    double a = vx__cell_area(w, c);
     if (a < amin && !vx__skip_has(skip, w->cid[c], 0)) {
       amin = a;
       best = c;
@@ -166,7 +160,7 @@ static size_t vx__shortest_bond(const vx_network *w, double lmin, const vx__skip
   size_t b, best = w->nb;
   for (b = 0; b < w->nb; b++) {
     int m = w->bond_v[2 * b], n = w->bond_v[2 * b + 1];
-    double len = vx__bond_length(w, (int)b);
+    double len = vx__bond_length(w, b);
     if (len < lmin && !vx__skip_has(skip, w->vid[m], w->vid[n])) {
       lmin = len;
       best = b;
@@ -266,12 +260,7 @@ static int vx__pass_needed(const vx_network *net, const vx_topology_options *o)
   size_t c, b;
   int *deg;
   int need = 0;
-  if (o->a_min > 0)
-    for (c = 0; c < net->nc; c++)
-      if (vx_network_cell_area(net, c) < o->a_min) return 1;
-  if (o->l_t1 > 0)
-    for (b = 0; b < net->nb; b++)
-      if (vx__bond_length(net, (int)b) < o->l_t1) return 1;
+  if (vx__any_area_below(net, o->a_min) || vx__any_bond_below(net, o->l_t1)) return 1;
   deg = vx__calloc(net->nv + 1, sizeof(int));
   if (!deg) return 1; /* let the pass report the memory failure */
   for (b = 0; b < 2 * net->nb; b++) deg[net->bond_v[b]]++;

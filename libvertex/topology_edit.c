@@ -319,12 +319,7 @@ void vx__cell_remove(vx_network *w, size_t c)
   memmove(&w->cell_edge[s], &w->cell_edge[s + n], (tot - s - n) * sizeof(int));
   for (k = c; k < w->nc; k++) {
     w->cell_start[k] = w->cell_start[k + 1] - n;
-    if (k + 1 < w->nc) {
-      w->cK[k] = w->cK[k + 1];
-      w->cA0[k] = w->cA0[k + 1];
-      w->cGamma[k] = w->cGamma[k + 1];
-      w->cid[k] = w->cid[k + 1];
-    }
+    if (k + 1 < w->nc) vx__fields_copy_item(w, VX__PER_CELL, k, k + 1);
   }
   w->nc--;
 }
@@ -335,9 +330,7 @@ vx_status vx__cell_append(vx_network *w, const int *edges, size_t n, size_t like
   vx_status st = vx__ensure(w, w->nv, w->nb, w->nc + 1, tot + n);
   if (st != VX_OK) return st;
   memcpy(&w->cell_edge[tot], edges, n * sizeof(int));
-  w->cK[w->nc] = w->cK[like];
-  w->cA0[w->nc] = w->cA0[like];
-  w->cGamma[w->nc] = w->cGamma[like];
+  vx__fields_copy_item(w, VX__PER_CELL, w->nc, like); /* K, A0, Gamma of cell like */
   w->cid[w->nc] = id;
   w->nc++;
   w->cell_start[w->nc] = tot + n;
@@ -348,6 +341,7 @@ vx_status vx__vertex_append(vx_network *w, double x, double y, int *out)
 {
   vx_status st = vx__ensure(w, w->nv + 1, w->nb, w->nc, w->cell_start[w->nc]);
   if (st != VX_OK) return st;
+  vx__fields_clear_item(w, VX__PER_VERTEX, w->nv);
   w->pos[2 * w->nv] = x;
   w->pos[2 * w->nv + 1] = y;
   w->vid[w->nv] = w->next_vertex_id++;
@@ -362,9 +356,7 @@ void vx__vertex_remove(vx_network *w, int v)
   int last = (int)w->nv - 1;
   size_t b;
   if (v != last) {
-    w->pos[2 * v] = w->pos[2 * last];
-    w->pos[2 * v + 1] = w->pos[2 * last + 1];
-    w->vid[v] = w->vid[last];
+    vx__fields_copy_item(w, VX__PER_VERTEX, (size_t)v, (size_t)last);
     for (b = 0; b < 2 * w->nb; b++)
       if (w->bond_v[b] == last) w->bond_v[b] = v;
   }
@@ -377,6 +369,7 @@ vx_status vx__bond_append(vx_network *w, int m, int n, int kx, int ky, double te
   vx_status st = vx__ensure(w, w->nv, w->nb + 1, w->nc, w->cell_start[w->nc]);
   size_t b = w->nb;
   if (st != VX_OK) return st;
+  vx__fields_clear_item(w, VX__PER_BOND, b);
   w->bond_v[2 * b] = m;
   w->bond_v[2 * b + 1] = n;
   w->bond_k[2 * b] = kx;
@@ -394,11 +387,7 @@ void vx__bond_remove(vx_network *w, int b)
   int last = (int)w->nb - 1;
   size_t p;
   if (b != last) {
-    w->bond_v[2 * b] = w->bond_v[2 * last];
-    w->bond_v[2 * b + 1] = w->bond_v[2 * last + 1];
-    w->bond_k[2 * b] = w->bond_k[2 * last];
-    w->bond_k[2 * b + 1] = w->bond_k[2 * last + 1];
-    w->tension[b] = w->tension[last];
+    vx__fields_copy_item(w, VX__PER_BOND, (size_t)b, (size_t)last);
     for (p = 0; p < w->cell_start[w->nc]; p++)
       if (VX_EDGE_BOND(w->cell_edge[p]) == last)
         w->cell_edge[p] = VX_EDGE(b, VX_EDGE_REV(w->cell_edge[p]));

@@ -2,6 +2,7 @@
  * with a ParaView collection (.pvd); vertex/vtk.h and docs/polygons-vtk.md
  * describe the layout. Everything is computed before the file system is
  * touched, and every file is written atomically (io.c). */
+#include "geometry.h"
 #include "io_internal.h"
 #include "shape.h"
 #include "vertex/vtk.h"
@@ -187,7 +188,7 @@ static vx_status vx__vtk_prepare(vx__vtk *v)
     v->area[b] = v->perim[b] = v->shape[b] = v->enorm[b] = v->eangle[b] = NAN;
     v->elong[2 * b] = v->elong[2 * b + 1] = NAN;
     v->tension[b] = net->tension[b];
-    v->length[b] = hypot(l[0], l[1]);
+    v->length[b] = vx__bond_length(net, b);
   }
   /* cell polygons: whole, centroid in the box */
   for (c = 0, i = 2 * v->nl; c < nc; c++) {
