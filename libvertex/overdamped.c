@@ -71,7 +71,7 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
    * could not resolve it) must not stop every integration */
   lmin = vx__min_bond_length(net, NULL);
   if (l_stop > 0 && lmin < l_stop) l_stop = 0;
-  amin = vx__min_cell_area(net, &cmin);
+  amin = vx__min_area(net, &cmin);
   if (!(amin > 0)) {
     st = vx__fail(amin == amin ? VX_ERR_TOPOLOGY : VX_ERR_NUMERIC,
                   "overdamped dynamics: cell %zu (id %ld) has non-positive area %g on entry",
@@ -116,7 +116,7 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
     memcpy(xold, net->pos, n * sizeof(double));
     for (i = 0; i < n; i++) net->pos[i] -= c * g[i];
     k++;
-    amin = vx__min_cell_area(net, &cmin);
+    amin = vx__min_area(net, &cmin);
     if (!(amin > 0)) {
       st = vx__fail(VX_ERR_NUMERIC,
                     "overdamped dynamics blew up: cell %zu (id %ld) inverted at Euler step %ld "
