@@ -312,13 +312,7 @@ double vx__continuum_sigma_magnitude(const vx__cmodel *c, double q, double dphi)
  * omega = -v0). w is -omega. */
 void vx__continuum_imposed(vx_box_mode mode, double v0, double *va, double *vb, double *w)
 {
-  *va = *vb = *w = 0.0;
-  if (mode == VX_BOX_PURE_SHEAR) {
-    *va = v0;
-  } else if (mode == VX_BOX_SIMPLE_SHEAR) {
-    *vb = v0;
-    *w = v0;
-  }
+  vx__box_mode_rates(mode, v0, va, vb, w);
 }
 
 /* dq/dt = v~ - r - (omega_ik q_kj + omega_jl q_il): paper Eqs. D1, D4. With

@@ -39,6 +39,11 @@ int vx__reserve(void **p, size_t *cap, size_t n, size_t sz);
  * N is not ..." unless mode is a vx_box_mode (other than VX_BOX_FIXED when
  * allow_fixed is 0). */
 vx_status vx__box_mode_check(vx_box_mode mode, int allow_fixed, const char *fn, const char *what);
+/* The imposed shear rate (va, vb) = (V~xx, V~xy) and w = -omega (the
+ * vorticity's opposite) of box mode `mode` at rate v0, from the mode's
+ * velocity gradient in boxmode.c's table (all 0 for VX_BOX_FIXED or an
+ * unknown mode). */
+void vx__box_mode_rates(vx_box_mode mode, double v0, double *va, double *vb, double *w);
 
 /* Wall clock in seconds (monotonic). */
 double vx__now(void);
