@@ -1,7 +1,7 @@
 /* T1 rate against the T1 threshold (issue 3, acceptance 6).
  *
  * A network with fluctuating line tensions (exact Ornstein-Uhlenbeck
- * update, physics.md section 5.1, DeltaLambda/Lambda0 = 0.5 by default) is
+ * update, docs/physics.md section 5.1, DeltaLambda/Lambda0 = 0.5 by default) is
  * run in a fixed box with T1s, extrusions and divisions, once for each T1
  * threshold l_T1 (l_new = 2 l_T1). After a warm-up the full T1 transitions
  * (VX_EVENT_T1 in the event log) are counted; the rate per cell and unit
@@ -147,7 +147,7 @@ static int run(const run_params *rp, double l_t1, unsigned long long seed, run_r
     vx_status st = VX_OK;
     /* the exact OU step of the tensions (paper Eq. 2) */
     if (vx_network_ou_step(net, lambda0, dlam, rp->dt, tau, &noise) != VX_OK) goto fail;
-    /* force balance, topology, again until nothing changes (physics.md
+    /* force balance, topology, again until nothing changes (docs/physics.md
      * section 5 steps 3-4); a collapsing bond makes the relaxation fail
      * until the topology pass merges it */
     for (round = 0; round < 50; round++) {

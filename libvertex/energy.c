@@ -1,5 +1,5 @@
 /* Work function, analytic gradient and Hessian, virial stress
- * (physics.md sections 2-3; paper Eqs. 1 and 7). */
+ * (docs/physics.md sections 2-3; paper Eqs. 1 and 7). */
 #include "energy.h"
 #include "geometry.h"
 
@@ -449,7 +449,7 @@ double vx__hessian_assemble(const vx_network *net, vx_hessian_pattern *p, double
 
 void vx__stress(const vx_network *net, double s[4])
 {
-  /* Sigma_ij = (1/A_box) dW/dF_ij at F = I for l -> F l (physics.md 3):
+  /* Sigma_ij = (1/A_box) dW/dF_ij at F = I for l -> F l (docs/physics.md section 3):
    * sum_a K_a (A_a - A0_a) A_a delta_ij + sum_b T_b l_i l_j / l
    * - 2 Sigma_a sum_b (P l)_i l_j, with T_b = Lambda_b + Gamma (L_a + L_b). */
   double pc, ps, Sa = net->mech.Sigma_a, iso = 0;
@@ -545,7 +545,7 @@ vx_status vx_network_shear_stress(const vx_network *net, vx_nematic *shear)
   if (!net || !shear)
     return vx__fail(VX_ERR_INVALID_ARG, "vx_network_shear_stress: NULL argument");
   vx__stress(net, s);
-  /* physics.md section 3: Sigma~xx = (Sxx - Syy)/2, Sigma~xy symmetric part */
+  /* docs/physics.md section 3: Sigma~xx = (Sxx - Syy)/2, Sigma~xy symmetric part */
   shear->xx = 0.5 * (s[0] - s[3]);
   shear->xy = 0.5 * (s[1] + s[2]);
   return VX_OK;

@@ -1,5 +1,5 @@
 /* Work function W, its analytic gradient and sparse Hessian, and the
- * virial stress (physics.md sections 2-3). Private to the library. */
+ * virial stress (docs/physics.md sections 2-3). Private to the library. */
 #ifndef VX_ENERGY_H
 #define VX_ENERGY_H
 
@@ -61,7 +61,7 @@ double vx__bond_block(const vx_network *net, size_t b, double pc, double ps, int
                       double f[2], double Hb[4]);
 void vx__active_nematic(const vx_network *net, double *pc, double *ps);
 
-/* Virial stress (physics.md section 3). */
+/* Virial stress (docs/physics.md section 3). */
 void vx__stress(const vx_network *net, double s[4]);
 
 #endif

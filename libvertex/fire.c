@@ -1,11 +1,11 @@
 /* FIRE (Bitzek et al., PRL 97, 170201 (2006)) and FIRE 2.0 (Guenole et al.,
- * Comput. Mater. Sci. 175, 109584 (2020)) with the parameters of solver.md. */
+ * Comput. Mater. Sci. 175, 109584 (2020)) with the parameters of docs/solver.md. */
 #include "solver_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-/* FIRE (solver.md): N_min, f_inc, f_dec, alpha_start, f_alpha */
+/* FIRE (docs/solver.md): N_min, f_inc, f_dec, alpha_start, f_alpha */
 #define VX_FIRE_NMIN 5
 #define VX_FIRE_FINC 1.1
 #define VX_FIRE_FDEC 0.5

@@ -1,5 +1,5 @@
 /* GSL minimisers (vector_bfgs2, conjugate_pr) on the work function, with the
- * max-force test of libvertex (solver.md: tol 0.1, step size a length,
+ * max-force test of libvertex (docs/solver.md: tol 0.1, step size a length,
  * GSL_ENOPROG = round-off floor). */
 #include "solver_internal.h"
 
@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-#define VX_GSL_LINE_TOL 0.1   /* line-minimisation tolerance (solver.md) */
+#define VX_GSL_LINE_TOL 0.1   /* line-minimisation tolerance (docs/solver.md) */
 #define VX_GSL_STEP 0.01      /* first trial step length [sqrt(A0)] */
 #define VX_GSL_DEFAULT_ITER 1000000
 #define VX_GSL_MAX_RESTARTS 100 /* restarts after GSL_ENOPROG, while they gain */

@@ -1,5 +1,5 @@
 /* The network state: construction, copies, accessors, affine maps, the
- * hexagonal ground state and the invariant check (physics.md sections 1, 4). */
+ * hexagonal ground state and the invariant check (docs/physics.md sections 1, 4). */
 #include "geometry.h"
 #include "network_internal.h"
 #include "vertex/topology.h"
@@ -302,7 +302,7 @@ vx_status vx_network_set_positions(vx_network *net, const double *xy)
 vx_status vx__wrap_all(vx_network *net)
 {
   /* Fractional coordinates u = h^-1 R; shift each vertex by -h floor(u)
-   * and compensate in the image shifts of its bonds (physics.md section 1). */
+   * and compensate in the image shifts of its bonds (docs/physics.md section 1). */
   double det = vx__box_area(net);
   double inv[4] = {net->h[3] / det, -net->h[1] / det, -net->h[2] / det, net->h[0] / det};
   size_t b, v;
@@ -478,7 +478,7 @@ vx_status vx_network_deform(vx_network *net, const vx_tensor *F)
 }
 
 /* ---------------------------------------------------------------------- */
-/* Hexagonal ground state (physics.md section 4, paper App. A)            */
+/* Hexagonal ground state (docs/physics.md section 4, paper App. A)            */
 
 /* W per regular hexagon of side a: K/2 (A - A0)^2 + 3 Lambda0 a
  * + Gamma/2 (6 a)^2 with A = (3 sqrt 3 / 2) a^2 (each of the 6 bonds is
@@ -656,7 +656,7 @@ fail:
 }
 
 /* ---------------------------------------------------------------------- */
-/* Invariants (physics.md section 1)                                       */
+/* Invariants (docs/physics.md section 1)                                       */
 
 vx_status vx__network_check(const vx_network *net)
 {

@@ -16,7 +16,7 @@
 struct vx_network {
   /* Box matrix h, row-major [[h0, h1], [h2, h3]]; columns are the lattice
    * vectors. Normally upper triangular, h = [[Lx, s], [0, Ly]]
-   * (physics.md section 1); a general affine map (vx_network_deform) may
+   * (docs/physics.md section 1); a general affine map (vx_network_deform) may
    * make h2 nonzero, which every formula here supports. */
   double h[4];
   vx_mechanics mech;
@@ -99,7 +99,7 @@ static inline int vx__edge_to(const vx_network *net, int e)
   return net->bond_v[2 * b + 1 - VX_EDGE_REV(e)];
 }
 
-/* Unwrapped bond vector l = R_n - R_m + h k (physics.md section 1). */
+/* Unwrapped bond vector l = R_n - R_m + h k (docs/physics.md section 1). */
 static inline void vx__bond_vector(const vx_network *net, int b, double l[2])
 {
   int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];

@@ -1,6 +1,6 @@
 /* Cell shape observables: area, perimeter, shape index P / sqrt(A),
  * area-weighted centroid and the cell elongation of the triangle method
- * (shared/design/triangles.md 2.1 and 2.3; docs/polygons-vtk.md). */
+ * (docs/triangles.md sections 2.1 and 2.3; docs/polygons-vtk.md). */
 #include "geometry.h"
 #include "shape.h"
 #include "vertex/protocol.h"
@@ -20,7 +20,7 @@ int vx__cell_shape_of(const vx_network *net, size_t c, vx__cell_shape *out)
   for (k = 0; k < n; k++) {
     double cross;
     vx__edge_vector(net, net->cell_edge[s + k], l);
-    /* r_k x r_k+1 with r_k+1 = r_k + l (triangles.md 2.1) */
+    /* r_k x r_k+1 with r_k+1 = r_k + l (docs/triangles.md section 2.1) */
     cross = rx * (ry + l[1]) - (rx + l[0]) * ry;
     a2 += cross;
     cx += (2 * rx + l[0]) * cross;

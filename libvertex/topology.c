@@ -1,4 +1,4 @@
-/* Topology changes (physics.md section 5 step 4): T1 transitions as a merge
+/* Topology changes (docs/physics.md section 5.4): T1 transitions as a merge
  * of a short bond followed by the force test of every split of the merged
  * vertex (paper App. A "T1 transitions"), extrusion and division (App. A
  * "Constant cell-number ensemble"), and the network's event log
@@ -340,7 +340,7 @@ static vx_status vx__pass_class_end(vx__pass *ps, vx_event_class cls)
 }
 
 /* The classes of a pass in the order the triangulation analyser books them
- * (triangles.md section 9 step 4): extrusions, the T1 class (merges, then
+ * (docs/triangles.md section 9, step 4): extrusions, the T1 class (merges, then
  * splits of every high-order vertex, extrusion vertices included), and the
  * divisions that keep the cell number constant. */
 static vx_status vx__pass_run(vx__pass *ps, const vx_topology_options *o, const vx_random *rng,

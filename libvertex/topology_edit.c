@@ -152,7 +152,7 @@ void vx__image_of(const vx_network *w, const double r[2], int v, int d[2])
 
 /* Wrap vertex v into the box, keeping every unwrapped bond vector: moving
  * R_v by -h f changes the shift of a bond leaving v by -f and of a bond
- * arriving at v by +f (physics.md section 1). */
+ * arriving at v by +f (docs/physics.md section 1). */
 vx_status vx__vertex_wrap(vx_network *w, int v)
 {
   double inv[4], x = w->pos[2 * v], y = w->pos[2 * v + 1], f0, f1;
@@ -211,7 +211,7 @@ void vx__unit(const double l[2], double e[2])
   e[1] = n > 0 ? l[1] / n : 0;
 }
 
-/* Area-weighted centroid and area of an unwrapped polygon (triangles.md
+/* Area-weighted centroid and area of an unwrapped polygon (docs/triangles.md
  * section 2.1), relative to its first vertex so that the shoelace sum of a
  * tiny cell far from the origin does not cancel to zero. A cell without
  * positive area gets the mean of its vertices as centroid. */

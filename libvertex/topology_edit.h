@@ -67,7 +67,7 @@ void vx__image_of(const vx_network *w, const double r[2], int v, int d[2]);
 
 /* Wrap vertex v into the box, keeping every unwrapped bond vector: moving
  * R_v by -h f changes the shift of a bond leaving v by -f and of a bond
- * arriving at v by +f (physics.md section 1). */
+ * arriving at v by +f (docs/physics.md section 1). */
 vx_status vx__vertex_wrap(vx_network *w, int v);
 
 /* Move vertex v into another image frame: its stored position becomes
@@ -78,7 +78,7 @@ void vx__vertex_reframe(vx_network *w, int v, const int d[2], int skip_bond);
 /* l / |l| (0 for l = 0). */
 void vx__unit(const double l[2], double e[2]);
 
-/* Area-weighted centroid and area of an unwrapped polygon (triangles.md
+/* Area-weighted centroid and area of an unwrapped polygon (docs/triangles.md
  * section 2.1), relative to its first vertex so that the shoelace sum of a
  * tiny cell far from the origin does not cancel to zero. A cell without
  * positive area gets the mean of its vertices as centroid. */

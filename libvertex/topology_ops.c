@@ -222,7 +222,7 @@ static vx_status vx__op_split(vx_network *w, const vx__ring *r, int v, size_t i0
 }
 
 /* Separating force (F_a - F_b).(R_a - R_b)/|R_a - R_b| of the new bond
- * a -> b (index bn) of a tentative split, F = -dW/dR (physics.md 5.4). */
+ * a -> b (index bn) of a tentative split, F = -dW/dR (docs/physics.md section 5.4). */
 static vx_status vx__separating_force(const vx_network *w, int bn, double *sep)
 {
   double *g = vx__malloc_array(2 * w->nv, sizeof(double)), l[2], len;

@@ -205,7 +205,7 @@ vx_status vx_analyser_advance(vx_analyser *a, const vx_network *net, double time
 }
 
 /* Topology jump at fixed positions: contribution of class cls -= jump of
- * Q (triangles.md 6.2, 6.3: every topological term is minus the jump of Q
+ * Q (docs/triangles.md sections 6.2, 6.3: every topological term is minus the jump of Q
  * it causes). */
 static vx_status vx__rearrange(vx_analyser *a, const vx_network *net, vx_rearrangement cls)
 {
@@ -260,7 +260,7 @@ vx_status vx_analyser_cumulative(const vx_analyser *a, vx_shear_decomposition *d
   d->corotation.xx = s->cor[0];
   d->corotation.xy = s->cor[1];
   /* DQ/Dt = dQ/dt + J, with dQ the true change including the jumps
-   * (triangles.md 6.1, 6.2, 8: cumulative DQ/Dt is not Q(t) - Q(0)) */
+   * (docs/triangles.md sections 6.1, 6.2, 8: cumulative DQ/Dt is not Q(t) - Q(0)) */
   d->elongation.xx = s->q[0] - s->q_init[0] + s->cor[0];
   d->elongation.xy = s->q[1] - s->q_init[1] + s->cor[1];
   d->t1.xx = s->t1[0];
@@ -347,7 +347,7 @@ vx_status vx_analyser_triangle(const vx_analyser *a, size_t i, vx_triangle *tri)
  * protocol reports extrusions, T1s and divisions in separate calls; merges,
  * T1 splits, reverted T1s and splits of high-order vertices are the T1
  * class (TissueMiner also counts the removal of an extruded cell's
- * triangles after the extrusion in the T1 term, triangles.md 6.2). */
+ * triangles after the extrusion in the T1 term, docs/triangles.md section 6.2). */
 static vx_rearrangement vx__classify(const vx_analyser *a, const vx_network *net, int *mixed)
 {
   size_t n = net->log.n_events, i, i0 = a->s.log_seen <= n ? a->s.log_seen : 0;

@@ -11,7 +11,7 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------------
- * Recorded frames (triangles.md 6.4, 7b; conventions in docs/triangles.md)
+ * Recorded frames (docs/triangles.md sections 6.4, 7b; conventions in docs/triangles.md)
  *
  * Interval from the previous frame (the analyser's state: plan + geom) to
  * the new network, split in the order of TissueMiner's intermediates:
@@ -199,7 +199,7 @@ static vx_status vx__frame_ancestry(vx__frame_work *f, const vx__plan *po, const
 }
 
 /* Offset of new cell b's centroid to its ancestor's merged point
- * (area-weighted mean of all descendants, triangles.md 6.2 [L]). */
+ * (area-weighted mean of all descendants, docs/triangles.md section 6.2 [L]). */
 static void vx__merge_offset(const vx__frame_work *f, const vx__plan *pn, const vx__geom *gn,
                              const double *h, const double *hi, size_t b, double out[2])
 {

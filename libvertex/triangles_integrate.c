@@ -9,7 +9,7 @@
 #include <string.h>
 
 /* Per-triangle rates at a point s of the linear path E(s) = E0 + s dE
- * (rates per unit s), triangles.md 4: L = dE E^-1, u = tr L,
+ * (rates per unit s), docs/triangles.md section 4: L = dE E^-1, u = tr L,
  * omega = rotang L, v~ = symtl L, all carried times the area since
  * A L = dE adj(E) / 2 stays finite for slivers; for A > 0 also q~, its
  * rate dq~/ds and j = v~ - dq~/ds, which is the j of identity (iii),
@@ -172,7 +172,7 @@ static void vx__gauss(int n, double *x, double *w)
   }
 }
 
-/* Gauss scheme over [0, 1] (triangles.md 4, 6.1: the exact rates along the
+/* Gauss scheme over [0, 1] (docs/triangles.md sections 4, 6.1: the exact rates along the
  * linear path of 7b/7c):
  *   V~ = <v~>, Omega = <omega>, Q = <q~>, U = <u>,
  *   dQ/ds = <v~ - j> + <u (q~ - Q)>, 2 Phi' = (Qxx dQxy - Qxy dQxx) / |Q|^2,
@@ -436,7 +436,7 @@ static vx_status vx__integrate_gauss(vx__work *wk, int npts, int nsub, double fi
   return VX_OK;
 }
 
-/* One first-order sub-step from E(sa) to E(sb) (triangles.md 7b,
+/* One first-order sub-step from E(sa) to E(sb) (docs/triangles.md section 7b,
  * TissueMiner ShearByCellEvents3.R::calcDeltaQtot / calcAvgDeltaQtot):
  * F = E(sb) E(sa)^-1, nu = symtl(F - I), dpsi = rotang(F - I),
  * du = ln(A_b / A_a), dphi = wrap(2phi_b - 2phi_a)/2, c = c(|q~_a|),

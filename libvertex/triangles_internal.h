@@ -21,7 +21,7 @@
 /* Default options (docs/triangles.md gives the measured closure). */
 #define VX_TRI_DEFAULT_GAUSS_POINTS 1
 #define VX_TRI_DEFAULT_SUBSTEPS 1
-#define VX_TRI_DEFAULT_FRAME_SUBSTEPS 100 /* triangles.md 7b: N >= 100 */
+#define VX_TRI_DEFAULT_FRAME_SUBSTEPS 100 /* docs/triangles.md section 7b: N >= 100 */
 #define VX_TRI_MAX_GAUSS_POINTS 4
 /* Per-triangle refinement of the Gauss scheme: strain per sub-interval and
  * the cap (closure measured in docs/triangles.md) */

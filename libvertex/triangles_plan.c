@@ -257,7 +257,7 @@ int vx__tri_plan_matches(const vx__plan *p, const vx_network *net)
 
 /* Geometry of @p net on plan @p p. Cell polygons are unwrapped exactly by
  * walking their edges with the bonds' image shifts, relative to the cell's
- * first vertex; the centroid is the area-weighted one (triangles.md 2.1);
+ * first vertex; the centroid is the area-weighted one (docs/triangles.md section 2.1);
  * every corner stores the vector from its vertex to its cell's centroid,
  * so each dual triangle is built from vectors relative to one common
  * vertex and each subcellular triangle from its cell's polygon: no
@@ -293,7 +293,7 @@ vx_status vx__tri_geom_build(vx__geom *g, const vx__plan *p, const vx_network *n
       return vx__fail(isfinite(a2) ? VX_ERR_TOPOLOGY : VX_ERR_NUMERIC,
                       "triangulation: cell %zu (id %ld) has area %g: no centroid", c, net->cid[c],
                       0.5 * a2);
-    /* c = (1 / (6 A)) sum (r_k + r_k+1) a_k with 2 A = a2 (triangles.md 2.1) */
+    /* c = (1 / (6 A)) sum (r_k + r_k+1) a_k with 2 A = a2 (docs/triangles.md section 2.1) */
     cx /= 3.0 * a2;
     cy /= 3.0 * a2;
     g->carea[c] = 0.5 * a2;

@@ -7,11 +7,11 @@
 
 #include <math.h>
 
-/* S = E C^-1 with the unit-area equilateral reference C of triangles.md 3.1
+/* S = E C^-1 with the unit-area equilateral reference C of docs/triangles.md section 3.1
  * (side 2/3^{1/4}, corners at the origin, upper-left, lower-left), in
  * TissueMiner's component form (ShearFunctions.R::calcStateProps);
  * S = e^s exp(q~) R(theta) decomposed by the conformal split of
- * triangles.md 3.3: theta = atan2(b, a), |q~| = atanh(|B|/|A|),
+ * docs/triangles.md section 3.3: theta = atan2(b, a), |q~| = atanh(|B|/|A|),
  * 2 phi = theta + atan2(d, c). A clockwise (inverted) triangle has no such
  * decomposition (pitfall 10.1); it gets the elongation of its mirror image
  * mirrored back (the mirror convention above); a degenerate one (area 0)
@@ -59,7 +59,7 @@ void vx__tri_shape(const double *e, int want_theta, vx__shape_t *out)
   out->q[1] = my * f * (a * d + b * c);
 }
 
-/* c(q) = tanh(2q)/(2q) (triangles.md 4). */
+/* c(q) = tanh(2q)/(2q) (docs/triangles.md section 4). */
 double vx__tri_c(double q)
 {
   double q2 = q * q;
@@ -76,13 +76,13 @@ double vx__tri_one_minus_c_over_q2(double q)
   return (1.0 - tanh(2.0 * q) / (2.0 * q)) / q2;
 }
 
-/* wrap(x) = arg(e^{ix}) in (-pi, pi] (triangles.md 1). */
+/* wrap(x) = arg(e^{ix}) in (-pi, pi] (docs/triangles.md section 1). */
 double vx__tri_wrap(double x) { return atan2(sin(x), cos(x)); }
 
 /* ------------------------------------------------------------------------
  * Patch averages and their rates */
 
-/* Area-weighted mean elongation Q = sum A q~ / sum A (triangles.md 3.4),
+/* Area-weighted mean elongation Q = sum A q~ / sum A (docs/triangles.md section 3.4),
  * signed areas (the tiling, Stokes: sum A = det h), inverted triangles with
  * the mirror convention (see the constants above). */
 void vx__tri_mean_q(size_t ntri, const double *e, double *W, double Q[2], size_t *ninv)

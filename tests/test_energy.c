@@ -152,7 +152,7 @@ static void check_hessian(vx_network *net, const char *label)
 }
 
 /* Stress = (1/A_box) dW/dF_ij at F = I under the affine map of the box and
- * all vertices (physics.md section 3), all four components. */
+ * all vertices (docs/physics.md section 3), all four components. */
 static void check_stress(vx_network *net, const char *label)
 {
   vx_tensor s, F;

@@ -690,7 +690,7 @@ static void test_shape(void)
               "hexagon centroid = mean of its vertices");
   }
   /* affine pure shear by eps: every subcellular triangle (equilateral) gets
-   * q~ = (eps, 0), so every cell does (triangles.md 3.3) */
+   * q~ = (eps, 0), so every cell does (docs/triangles.md section 3.3) */
   F.xx = exp(eps);
   F.yy = exp(-eps);
   vx_network_deform(h, &F);

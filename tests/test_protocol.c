@@ -125,7 +125,7 @@ static void test_pure_shear(void)
 
   /* modulus: slope of Sigma~xx against rho at small strain from the protocol
    * (symmetric: +rho and -rho) vs (1/(2 A)) d2W/drho2 of relaxed networks by
-   * central differences (physics.md 3: Sigma_0 = (1/A) dW/drho = 2 Sigma~xx).
+   * central differences (docs/physics.md section 3: Sigma_0 = (1/A) dW/drho = 2 Sigma~xx).
    * Both are O(rho^2) accurate; at rho = 0.01 they agree to ~1e-4 relative. */
   {
     double sig[2], W[3], A, d = 0.01, mu_p, mu_w;

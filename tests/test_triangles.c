@@ -1,4 +1,4 @@
-/* Triangulation analyser (issue 5; shared/design/triangles.md sections 11
+/* Triangulation analyser (issue 5; docs/triangles.md sections 11
  * and 12; paper Sec. III A-B, App. B): single-triangle reference values
  * and invariances, periodic tiling, whole-box identities (V~ = box shear,
  * V~ = 0 in a fixed box at every step, with T1s), closure, affine
@@ -17,7 +17,7 @@
 #include "vertex/topology.h"
 #include "vertex/triangulation.h"
 
-/* Reference values of triangles.md 11 are printed to 6 decimals. */
+/* Reference values of docs/triangles.md section 11 are printed to 6 decimals. */
 #define TOL_REF 1e-6
 /* Identities that hold up to rounding of sums over ~10^4 triangles of
  * O(1) terms, accumulated over <= 10^3 updates. */
@@ -68,7 +68,7 @@ static vx_network *disordered(int nx, int ny, double sd, unsigned long long seed
 
 static double nrm(vx_nematic n) { return sqrt(n.xx * n.xx + n.xy * n.xy); }
 
-/* symtl and rotang of log(G) for a 2x2 G (triangles.md 7c closed form). */
+/* symtl and rotang of log(G) for a 2x2 G (docs/triangles.md section 7c closed form). */
 static void log_parts(const double G[4], double *sxx, double *sxy, double *rot)
 {
   double det = G[0] * G[3] - G[1] * G[2], lam = sqrt(det), tau = 0.5 * (G[0] + G[3]) / lam, f;
@@ -149,7 +149,7 @@ static int topo_round(vx_network *net, const vx_topology_options *to, vxt_rng *r
 }
 
 /* ---------------------------------------------------------------------- */
-/* 1. Single triangle (triangles.md 11, 12.1)                             */
+/* 1. Single triangle (docs/triangles.md section 11, 12.1)                             */
 
 static void test_single_triangle(void)
 {
@@ -457,7 +457,7 @@ static void run_by_hand(vx_network *net, vx_analyser **an, int na, int nsteps, r
 }
 
 /* ---------------------------------------------------------------------- */
-/* 3. Whole periodic box: V~ = box shear at every step (triangles.md 5,
+/* 3. Whole periodic box: V~ = box shear at every step (docs/triangles.md section 5,
  *    12.4): 0 in a fixed box with T1s, symtl log(h1 h0^-1) otherwise.    */
 
 static void test_whole_box(void)
@@ -598,7 +598,7 @@ static void test_affine(void)
   int k;
   if (!net) return;
   log_parts(G, &sxx, &sxy, &rot);
-  /* triangles.md 11: symtl(log F) = (0.268349, 0.089450), rotang = -0.357799 */
+  /* docs/triangles.md section 11: symtl(log F) = (0.268349, 0.089450), rotang = -0.357799 */
   VXT_NEAR(sxx, 0.268349, TOL_REF, "closed form symtl(log F)xx");
   VXT_NEAR(sxy, 0.089450, TOL_REF, "closed form symtl(log F)xy");
   VXT_NEAR(rot, -0.357799, TOL_REF, "closed form rotang(log F)");
@@ -786,7 +786,7 @@ static void test_fig2_scene(void)
 }
 
 /* ---------------------------------------------------------------------- */
-/* 8. Recorded frames (triangles.md 6.4, 7b)                              */
+/* 8. Recorded frames (docs/triangles.md section 6.4, 7b)                              */
 
 typedef struct {
   vx_analyser *a[4]; /* fed with the frames (and rotated frames) */

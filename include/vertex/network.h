@@ -3,7 +3,7 @@
  * @brief The periodic polygonal cell network: state, work function,
  *        stress, file format and invariant check.
  *
- * Conventions (docs/conventions.md, physics.md sections 1-4):
+ * Conventions (docs/conventions.md, docs/physics.md sections 1-4):
  * - Dimensionless units: length sqrt(A0), energy K A0^2, time tau_Lambda.
  * - The periodic box is the upper-triangular matrix h = [[Lx, s], [0, Ly]];
  *   its columns are the lattice vectors (Lx, 0) and (s, Ly).
@@ -152,7 +152,7 @@ VX_API vx_status vx_network_gradient(const vx_network *net, double *grad);
 
 /**
  * @brief Virial stress Sigma_ij = (1/A_box) dW/dF_ij under the affine map
- *        l -> F l of all bond vectors at F = I (physics.md section 3).
+ *        l -> F l of all bond vectors at F = I (docs/physics.md section 3).
  * @param[in]  net    Network.
  * @param[out] stress Full tensor [K A0]; it is symmetric when W is
  *                    rotation invariant (no active stress) and the network
@@ -525,10 +525,10 @@ VX_API vx_status vx_network_cell_centroid(const vx_network *net, size_t c, doubl
  * @brief Elongation Q of cell @p c: the area-weighted mean of the
  *        elongations q~ of its subcellular triangles (centroid, v_k,
  *        v_k+1), the triangle method's cell elongation (Merkel et al. 2017;
- *        docs/triangles.md, triangles.md 2.3). The area-weighted mean of Q
+ *        docs/triangles.md section 2.3). The area-weighted mean of Q
  *        over all cells is the subcellular analyser's mean elongation.
  *        |Q| = sqrt(Q_xx^2 + Q_xy^2) and the axis angle
- *        atan2(Q_xy, Q_xx) / 2 [rad] follow (physics.md 6).
+ *        atan2(Q_xy, Q_xx) / 2 [rad] follow (docs/physics.md section 6).
  * @param[in]  net Network.
  * @param[in]  c   Cell index.
  * @param[out] q   Q (dimensionless; 0 for a regular polygon).

@@ -4,7 +4,7 @@
  *        short bond, split of a high-order vertex by the force rule),
  *        extrusion (T2) and division, and the network's event log.
  *
- * The rules (physics.md section 5 step 4, paper App. A "T1 transitions" and
+ * The rules (docs/physics.md section 5.4, paper App. A "T1 transitions" and
  * "Constant cell-number ensemble"; docs/topology.md):
  * - **Merge**: a bond shorter than @c l_t1 is removed and its two vertices
  *   merge into one vertex at the bond's midpoint: two 3-fold vertices give

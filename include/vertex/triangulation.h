@@ -96,7 +96,7 @@ typedef enum vx_integration {
    *  quadrature on each sub-interval. DQ/Dt uses the exact change of Q, so
    *  the closure residual is the quadrature error (order 2 x points). */
   VX_INTEGRATION_GAUSS = 0,
-  /** TissueMiner's finite-step scheme (triangles.md 7b): per sub-step the
+  /** TissueMiner's finite-step scheme (docs/triangles.md section 7b): per sub-step the
    *  deformation gradient F = E_k E_{k-1}^-1, shear symtl(F - I),
    *  rotation rotang(F - I), growth ln(A_k / A_{k-1}), angle changes,
    *  all averaged with the areas at the start of the sub-step. First
@@ -123,14 +123,14 @@ typedef struct vx_analyser_options {
   vx_integration integration; /**< Integration scheme. Default ::VX_INTEGRATION_GAUSS. */
   int gauss_points;           /**< Gauss-Legendre points per sub-interval (::VX_INTEGRATION_GAUSS), 1 to 4. Default 1 (the midpoint rule; docs/triangles.md compares 1 and 2). */
   int substeps;               /**< Sub-intervals per continuous update (vx_analyser_advance(), protocol relaxations), >= 1. Default 1 (docs/triangles.md gives the measured closure). */
-  int frame_substeps;         /**< Sub-intervals per frame interval (vx_analyser_feed_frame()), >= 1. Default 100 (triangles.md 7b). */
+  int frame_substeps;         /**< Sub-intervals per frame interval (vx_analyser_feed_frame()), >= 1. Default 100 (docs/triangles.md section 7b). */
   double fine_strain;         /**< ::VX_INTEGRATION_GAUSS: a triangle whose strain over the interval, max(|F - I|, |I - F^-1|) (Frobenius, F = E_new E_old^-1), exceeds fine_strain x sub-intervals gets its own ceil(strain / fine_strain) sub-intervals for its per-triangle terms (typically the few triangles next to a T1). > 0. Default 0.05. */
   int max_fine_substeps;      /**< Cap of those per-triangle sub-intervals (also used for triangles inverted or degenerate at an end), >= 1. Default 256. */
 } vx_analyser_options;
 
 /**
  * @brief Cumulative shear decomposition of the whole periodic box since
- *        the analyser was created (triangles.md sections 5, 6 and 8).
+ *        the analyser was created (docs/triangles.md sections 5, 6 and 8).
  *
  * total = elongation + t1 + division + extrusion + correlation + residual
  * holds by construction; the residual is the integration error.
@@ -151,7 +151,7 @@ typedef struct vx_shear_decomposition {
   double mean_area;                /**< Mean triangle area of the current state [A0] (box area / triangle count). */
   double rotation;                 /**< Cumulative area-weighted mean rotation angle [rad], ccw positive. */
   vx_nematic residual;             /**< total - (elongation + t1 + division + extrusion + correlation). */
-  vx_nematic inverted_shear;       /**< The part of total carried by inverted triangles (negative area; triangles.md pitfall 10.1). ::VX_INTEGRATION_GAUSS gives them the elongation of their mirror image (docs/triangles.md), so they take part in every term and this is a diagnostic only; ::VX_INTEGRATION_FIRST_ORDER leaves them out of the finite-step terms (as TissueMiner does), so it is part of residual. */
+  vx_nematic inverted_shear;       /**< The part of total carried by inverted triangles (negative area; docs/triangles.md pitfall 10.1). ::VX_INTEGRATION_GAUSS gives them the elongation of their mirror image (docs/triangles.md), so they take part in every term and this is a diagnostic only; ::VX_INTEGRATION_FIRST_ORDER leaves them out of the finite-step terms (as TissueMiner does), so it is part of residual. */
 } vx_shear_decomposition;
 
 /**
@@ -179,7 +179,7 @@ typedef struct vx_triangle {
   double corners[6];  /**< x0, y0, x1, y1, x2, y2 [sqrt(A0)], counter-clockwise; corner 0 in the box's primary cell or near it, corners 1 and 2 unwrapped from it. */
   double area;        /**< Signed area A [A0] (positive for a counter-clockwise triangle). */
   vx_nematic q;       /**< Elongation q~. For area < 0 (an inverted triangle) the analyser's convention: the elongation of the mirror image y -> -y, mirrored back (docs/triangles.md); (0, 0) for area 0. */
-  double theta;       /**< Orientation angle theta [rad] in (-pi, pi] (triangles.md 3.3; -5 pi / 6 for an equilateral triangle with a side along +x); for area < 0 that of the mirror image, 0 for area 0. */
+  double theta;       /**< Orientation angle theta [rad] in (-pi, pi] (docs/triangles.md section 3.3; -5 pi / 6 for an equilateral triangle with a side along +x); for area < 0 that of the mirror image, 0 for area 0. */
   long owner;         /**< Dual: id of the network vertex the triangle belongs to; subcellular: id of its cell. */
   long corner_id[3];  /**< Dual: id of the cell whose centroid is corner k (-1 for the centre of a fanned high-order vertex); subcellular: -1 for corner 0 (the cell centroid), the vertex ids for corners 1 and 2. */
 } vx_triangle;
@@ -245,7 +245,7 @@ VX_API vx_status vx_analyser_advance(vx_analyser *a, const vx_network *net, doub
 /**
  * @brief Record a topology change at fixed positions: the contribution of
  *        class @p cls grows by minus the jump of Q from the analyser's
- *        state to @p net (triangles.md 6.2). Vertices that the topology
+ *        state to @p net (docs/triangles.md section 6.2). Vertices that the topology
  *        change moved (a merge to the bond midpoint, a split by
  *        +-l_new/2) are part of the jump.
  * @param[in,out] a    Analyser.
@@ -266,7 +266,7 @@ VX_API vx_status vx_analyser_rearrange(vx_analyser *a, const vx_network *net,
  * Between two frames cells may have rearranged (T1), been extruded
  * (cells of the previous frame absent now, not mothers) and divided
  * (daughters: cells new now, each with a mother in the previous frame).
- * The interval is split as TissueMiner does (triangles.md 6.4), with the
+ * The interval is split as TissueMiner does (docs/triangles.md section 6.4), with the
  * conventions of docs/triangles.md: extruded cells collapse at the old
  * time (E), the old triangulation deforms continuously to the new
  * positions (integrated over frame_substeps sub-intervals), the topology
@@ -362,7 +362,7 @@ VX_API size_t vx_analyser_triangle_count(const vx_analyser *a);
 VX_API vx_status vx_analyser_triangle(const vx_analyser *a, size_t i, vx_triangle *tri);
 
 /**
- * @brief Shape of a single triangle (triangles.md 3): area, elongation
+ * @brief Shape of a single triangle (docs/triangles.md section 3): area, elongation
  *        q~ and orientation angle theta with respect to the equilateral
  *        reference triangle of unit area.
  * @param[in]  corners x0, y0, x1, y1, x2, y2, finite.

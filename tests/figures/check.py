@@ -427,7 +427,7 @@ def check_fig7(out, tables, log):
             e.append("fig7: psi %s v0 %s: |Q^ss| = %g outside (0, 1)" % (row["psi"], row["v0"], qn))
         if float(row["v0"]) == 0:
             # Without shear the active stress (Sigma_a = 0.04 > 0) elongates
-            # the cells along psi (physics.md 2): |Q0| well above the ~0.03
+            # the cells along psi (docs/physics.md section 2): |Q0| well above the ~0.03
             # noise of an isotropic 64-cell network (smoke: ~0.27), the angle
             # within pi/4 of psi (smoke: within 0.08 rad).
             if not qn > 0.05:
