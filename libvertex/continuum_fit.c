@@ -26,9 +26,7 @@ void vx_continuum_fit_options_init(vx_continuum_fit_options *opts)
 
 void vx_continuum_series_init(vx_continuum_series *series)
 {
-  if (!series) return;
-  memset(series, 0, sizeof *series);
-  series->struct_size = sizeof *series;
+  if (!vx__struct_init(series, sizeof *series)) return;
   series->schedule.mode = VX_BOX_PURE_SHEAR;
   series->schedule.rate = 0.0;
   series->schedule.t_on = -HUGE_VAL;
@@ -37,24 +35,18 @@ void vx_continuum_series_init(vx_continuum_series *series)
 
 void vx_continuum_steady_data_init(vx_continuum_steady_data *data)
 {
-  if (!data) return;
-  memset(data, 0, sizeof *data);
-  data->struct_size = sizeof *data;
+  if (!vx__struct_init(data, sizeof *data)) return;
   data->mode = VX_BOX_SIMPLE_SHEAR;
 }
 
 void vx_continuum_reduced_data_init(vx_continuum_reduced_data *data)
 {
-  if (!data) return;
-  memset(data, 0, sizeof *data);
-  data->struct_size = sizeof *data;
+  if (!vx__struct_init(data, sizeof *data)) return;
 }
 
 void vx_continuum_stress_data_init(vx_continuum_stress_data *data)
 {
-  if (!data) return;
-  memset(data, 0, sizeof *data);
-  data->struct_size = sizeof *data;
+  if (!vx__struct_init(data, sizeof *data)) return;
 }
 
 /* ---- validation ------------------------------------------------------ */
@@ -253,13 +245,15 @@ static void vx__ctx_init(vx__model_ctx *ctx, const vx_continuum_model *model,
   ctx->d = d;
 }
 
-/* The model at the free parameters x (in *m) and prepared (in *c). */
-static void vx__ctx_model(const vx__model_ctx *ctx, const double *x, vx_continuum_model *m,
-                          vx__cmodel *c)
+/* The model at the free parameters x (in *m) and prepared (in *c); returns
+ * the fit's data. */
+static const void *vx__ctx_model(const vx__model_ctx *ctx, const double *x,
+                                 vx_continuum_model *m, vx__cmodel *c)
 {
   *m = ctx->model;
   vx__set_model_params(m, ctx->params, ctx->p, x);
   vx__continuum_prepare(c, m);
+  return ctx->d;
 }
 
 /* ---- time series (Figs. 4, 6) --------------------------------------- */
@@ -399,12 +393,10 @@ vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_
 
 static vx_status vx__steady_resid(void *vctx, const double *x, double *f)
 {
-  const vx__model_ctx *ctx = (const vx__model_ctx *)vctx;
-  const vx_continuum_steady_data *d = ctx->d;
   vx_continuum_model m;
   vx__cmodel c;
+  const vx_continuum_steady_data *d = vx__ctx_model(vctx, x, &m, &c);
   size_t i, k = 0;
-  vx__ctx_model(ctx, x, &m, &c);
   for (i = 0; i < d->count; i++) {
     double a, b;
     vx_status st;
@@ -564,12 +556,10 @@ vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum
 
 static vx_status vx__stress_resid(void *vctx, const double *x, double *f)
 {
-  const vx__model_ctx *ctx = (const vx__model_ctx *)vctx;
-  const vx_continuum_stress_data *d = ctx->d;
   vx_continuum_model m;
   vx__cmodel c;
+  const vx_continuum_stress_data *d = vx__ctx_model(vctx, x, &m, &c);
   size_t i;
-  vx__ctx_model(ctx, x, &m, &c);
   for (i = 0; i < d->count; i++) {
     double s = vx__continuum_sigma_magnitude(&c, d->q[i], d->dphi ? d->dphi[i] : 0.0);
     f[i] = vx__resid(d->stress[i], d->stress_sigma, i, s);

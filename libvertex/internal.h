@@ -3,6 +3,7 @@
 #define VX_INTERNAL_H
 
 #include <stddef.h>
+#include <string.h>
 #include "vertex/common.h"
 #include "vertex/version.h"
 
@@ -44,6 +45,17 @@ vx_status vx__box_mode_check(vx_box_mode mode, int allow_fixed, const char *fn, 
  * velocity gradient in boxmode.c's table (all 0 for VX_BOX_FIXED or an
  * unknown mode). */
 void vx__box_mode_rates(vx_box_mode mode, double v0, double *va, double *vb, double *w);
+
+/* The start of every _init of an options, data or result struct whose
+ * first field is `size_t struct_size`: zero the struct and set that field
+ * to size. Returns 0 (and does nothing) for NULL. */
+static inline int vx__struct_init(void *p, size_t size)
+{
+  if (!p) return 0;
+  memset(p, 0, size);
+  memcpy(p, &size, sizeof size);
+  return 1;
+}
 
 /* Wall clock in seconds (monotonic). */
 double vx__now(void);

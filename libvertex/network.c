@@ -14,9 +14,7 @@
 
 void vx_mechanics_init(vx_mechanics *mech)
 {
-  if (!mech) return;
-  memset(mech, 0, sizeof *mech);
-  mech->struct_size = sizeof *mech;
+  if (!vx__struct_init(mech, sizeof *mech)) return;
   /* paper Table I (dimensionless units); no active stress by default */
   mech->K = VX_TABLE1_K;
   mech->A0 = VX_TABLE1_A0;
@@ -67,25 +65,29 @@ const size_t vx__network_field_count = sizeof vx__network_fields / sizeof vx__ne
 
 #undef VX__F
 
-void vx__fields_copy_item(vx_network *net, vx__field_kind k, size_t to, size_t from)
+/* Item `to` of every field of kind k: a copy of item `from`, or zeros
+ * when from is (size_t)-1. */
+static void vx__fields_item(vx_network *net, vx__field_kind k, size_t to, size_t from)
 {
   size_t i;
   for (i = 0; i < vx__network_field_count; i++) {
     const vx__field *f = &vx__network_fields[i];
     size_t n = f->size * f->per;
     char *a = vx__field_data(net, f);
-    if (f->kind == k) memmove(a + to * n, a + from * n, n);
+    if (f->kind != k) continue;
+    if (from == (size_t)-1) memset(a + to * n, 0, n);
+    else memmove(a + to * n, a + from * n, n);
   }
+}
+
+void vx__fields_copy_item(vx_network *net, vx__field_kind k, size_t to, size_t from)
+{
+  vx__fields_item(net, k, to, from);
 }
 
 void vx__fields_clear_item(vx_network *net, vx__field_kind k, size_t i)
 {
-  size_t j;
-  for (j = 0; j < vx__network_field_count; j++) {
-    const vx__field *f = &vx__network_fields[j];
-    size_t n = f->size * f->per;
-    if (f->kind == k) memset(vx__field_data(net, f) + i * n, 0, n);
-  }
+  vx__fields_item(net, k, i, (size_t)-1);
 }
 
 /* Items of kind k in net (the CSR has one more entry than cells). */
@@ -136,25 +138,18 @@ static int vx__fields_grow(vx_network *net, vx__field_kind k, size_t n)
 
 vx_status vx__network_reserve(vx_network *net, size_t nv, size_t nb, size_t nc, size_t ne)
 {
-  if (nv > net->cap_v) {
-    if (!vx__fields_grow(net, VX__PER_VERTEX, nv))
-      return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu vertices", nv);
-    net->cap_v = nv;
-  }
-  if (nb > net->cap_b) {
-    if (!vx__fields_grow(net, VX__PER_BOND, nb))
-      return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu bonds", nb);
-    net->cap_b = nb;
-  }
-  if (nc > net->cap_c) {
-    if (!vx__fields_grow(net, VX__PER_CELL, nc))
-      return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu cells", nc);
-    net->cap_c = nc;
-  }
-  if (ne > net->cap_e) {
-    if (!vx__fields_grow(net, VX__PER_EDGE, ne))
-      return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu cell edges", ne);
-    net->cap_e = ne;
+  static const vx__field_kind kind[4] = {VX__PER_VERTEX, VX__PER_BOND, VX__PER_CELL, VX__PER_EDGE};
+  static const char *const what[4] = {"vertices", "bonds", "cells", "cell edges"};
+  size_t need[4], *cap[4];
+  int k;
+  need[0] = nv, need[1] = nb, need[2] = nc, need[3] = ne;
+  cap[0] = &net->cap_v, cap[1] = &net->cap_b, cap[2] = &net->cap_c, cap[3] = &net->cap_e;
+  for (k = 0; k < 4; k++) {
+    if (need[k] <= *cap[k]) continue;
+    if (!vx__fields_grow(net, kind[k], need[k]))
+      return vx__fail(VX_ERR_NOMEM, "out of memory growing the network to %zu %s", need[k],
+                      what[k]);
+    *cap[k] = need[k];
   }
   return VX_OK;
 }
@@ -331,16 +326,21 @@ vx_status vx__wrap_all(vx_network *net)
   return VX_OK;
 }
 
-size_t vx__cell_polygon(const vx_network *net, size_t c, int *verts, double *xy)
+/* The walk around cell c from its first vertex: up to cap of its
+ * vertices (as int or size_t indices, either may be NULL) and unwrapped
+ * positions (may be NULL). Returns the number of sides. */
+static size_t vx__cell_walk(const vx_network *net, size_t c, size_t cap, int *vi, size_t *vs,
+                            double *xy)
 {
   size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
   double r[2], l[2];
   int v0 = vx__edge_from(net, net->cell_edge[s]);
   r[0] = net->pos[2 * v0];
   r[1] = net->pos[2 * v0 + 1];
-  for (k = 0; k < n; k++) {
-    int e = net->cell_edge[s + k];
-    if (verts) verts[k] = vx__edge_from(net, e);
+  for (k = 0; k < n && k < cap; k++) {
+    int e = net->cell_edge[s + k], v = vx__edge_from(net, e);
+    if (vi) vi[k] = v;
+    if (vs) vs[k] = (size_t)v;
     if (xy) {
       xy[2 * k] = r[0];
       xy[2 * k + 1] = r[1];
@@ -350,6 +350,11 @@ size_t vx__cell_polygon(const vx_network *net, size_t c, int *verts, double *xy)
     r[1] += l[1];
   }
   return n;
+}
+
+size_t vx__cell_polygon(const vx_network *net, size_t c, int *verts, double *xy)
+{
+  return vx__cell_walk(net, c, (size_t)-1, verts, NULL, xy);
 }
 
 size_t vx__max_sides(const vx_network *net)
@@ -397,28 +402,8 @@ long vx_network_vertex_id(const vx_network *net, size_t v)
 size_t vx_network_cell_polygon(const vx_network *net, size_t c, size_t cap, size_t *verts,
                                double *xy)
 {
-  size_t s, n, k;
-  double r[2], l[2];
   if (!net || c >= net->nc) return 0;
-  s = net->cell_start[c];
-  n = net->cell_start[c + 1] - s;
-  {
-    int v0 = vx__edge_from(net, net->cell_edge[s]);
-    r[0] = net->pos[2 * v0];
-    r[1] = net->pos[2 * v0 + 1];
-  }
-  for (k = 0; k < n && k < cap; k++) {
-    int e = net->cell_edge[s + k];
-    if (verts) verts[k] = (size_t)vx__edge_from(net, e);
-    if (xy) {
-      xy[2 * k] = r[0];
-      xy[2 * k + 1] = r[1];
-    }
-    vx__edge_vector(net, e, l);
-    r[0] += l[0];
-    r[1] += l[1];
-  }
-  return n;
+  return vx__cell_walk(net, c, cap, NULL, verts, xy);
 }
 
 double vx_network_bond(const vx_network *net, size_t b, size_t *m, size_t *n, int shift[2])

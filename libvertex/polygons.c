@@ -35,9 +35,7 @@
 
 void vx_polygon_options_init(vx_polygon_options *opts)
 {
-  if (!opts) return;
-  memset(opts, 0, sizeof *opts);
-  opts->struct_size = sizeof *opts;
+  if (!vx__struct_init(opts, sizeof *opts)) return;
   opts->merge_tolerance = VX_POLY_DEFAULT_MERGE;
 }
 

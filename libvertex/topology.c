@@ -29,9 +29,7 @@ static const double vx__pi = 3.14159265358979323846;
 
 void vx_topology_options_init(vx_topology_options *opts)
 {
-  if (!opts) return;
-  memset(opts, 0, sizeof *opts);
-  opts->struct_size = sizeof *opts;
+  if (!vx__struct_init(opts, sizeof *opts)) return;
   opts->l_t1 = VX_TOPO_L_T1;
   opts->l_new = VX_TOPO_L_NEW;
   opts->a_min = VX_TOPO_A_MIN;

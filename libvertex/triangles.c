@@ -16,9 +16,7 @@
 
 void vx_analyser_options_init(vx_analyser_options *o)
 {
-  if (!o) return;
-  memset(o, 0, sizeof *o);
-  o->struct_size = sizeof *o;
+  if (!vx__struct_init(o, sizeof *o)) return;
   o->integration = VX_INTEGRATION_GAUSS;
   o->gauss_points = VX_TRI_DEFAULT_GAUSS_POINTS;
   o->substeps = VX_TRI_DEFAULT_SUBSTEPS;

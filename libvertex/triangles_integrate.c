@@ -67,19 +67,10 @@ static void vx__tri_eval(const double *e0, const double *de, double s, vx__teval
   d1 = 0.5 * (dxy + dyx);
   ar = o->area;
   if (o->inverted) {
-    /* the mirror image (mirror convention): conformal and anti-conformal parts
-     * swap, (a, b, c, d) -> (c, -d, a, -b); the result is mirrored back */
-    double t0 = a, t1 = b;
-    a = c;
-    b = -d;
-    c = t0;
-    d = -t1;
-    t0 = a1;
-    t1 = b1;
-    a1 = c1;
-    b1 = -d1;
-    c1 = t0;
-    d1 = -t1;
+    /* the mirror image (mirror convention) of S and of dS/ds; the result
+     * is mirrored back */
+    vx__tri_mirror(&a, &b, &c, &d);
+    vx__tri_mirror(&a1, &b1, &c1, &d1);
     ar = -ar;
     my = -1;
   }

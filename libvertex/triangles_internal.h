@@ -61,6 +61,19 @@ typedef struct {
   double theta; /* orientation angle */
 } vx__shape_t;
 
+/* The mirror image y -> -y of a matrix in its conformal split (a, b, c, d)
+ * (docs/triangles.md section 1): the conformal and anti-conformal parts
+ * swap, (a, b, c, d) -> (c, -d, a, -b). The mirror convention (above)
+ * takes the elongation of an inverted triangle's mirror image. */
+static inline void vx__tri_mirror(double *a, double *b, double *c, double *d)
+{
+  double t0 = *a, t1 = *b;
+  *a = *c;
+  *b = -*d;
+  *c = t0;
+  *d = -t1;
+}
+
 /* Shape of the triangle with edge vectors e: signed area, elongation q~
  * (mirror convention for area < 0, 0 for area 0) and, if want_theta, its
  * orientation angle. */

@@ -31,13 +31,8 @@ void vx__tri_shape(const double *e, int want_theta, vx__shape_t *out)
   if (!(out->area != 0) || !isfinite(out->area)) return;
   ar = out->area;
   if (ar < 0) {
-    /* inverted: the elongation of the mirror image (y -> -y, which swaps
-     * the conformal and anti-conformal parts), mirrored back */
-    double t0 = a, t1 = b;
-    a = c;
-    b = -d;
-    c = t0;
-    d = -t1;
+    /* inverted: the elongation of the mirror image, mirrored back */
+    vx__tri_mirror(&a, &b, &c, &d);
     ar = -ar;
     my = -1;
   }

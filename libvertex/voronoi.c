@@ -324,10 +324,10 @@ done:
 static void vx__voronoi_clear(vx__voronoi *v)
 {
   vx__free(v->vpos);
-  vx__free(v->star);
-  vx__free(v->start);
   v->vpos = NULL;
+  vx__free(v->star);
   v->star = NULL;
+  vx__free(v->start);
   v->start = NULL;
   v->ncls = v->nstar = 0;
 }

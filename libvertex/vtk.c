@@ -354,9 +354,7 @@ struct vx_vtk_series {
 
 void vx_vtk_series_options_init(vx_vtk_series_options *opts)
 {
-  if (!opts) return;
-  memset(opts, 0, sizeof *opts);
-  opts->struct_size = sizeof *opts;
+  if (!vx__struct_init(opts, sizeof *opts)) return;
   opts->interval = 1;
   opts->fields = VX_VTK_ALL;
   opts->write_start = 1;
