@@ -135,21 +135,13 @@ int main(int argc, char **argv)
       pureshear_row(t, name, pureshear_param_value(&lin02, fit02.param[j]), fit02.std_error[j], NAN, NULL);
     }
   }
-  if (fig_tsv_close(t) != 0) {
+  {
+    static const char *const desc[2] = {
+        "V~xx = 0.05 ensemble and the linear model fitted to it",
+        "V~xx = 0.2 ensemble and the linear model with the 0.05 parameters"};
+    ok = pureshear_finish(&a, t, set, &lin, desc, t_start) == 0;
     t = NULL;
-    goto done;
   }
-  t = NULL;
-  if (pureshear_write_model(&a, "fig4_v0.05.tsv",
-                            "V~xx = 0.05 ensemble and the linear model fitted to it", &set[0],
-                            &lin) != 0 ||
-      pureshear_write_model(&a, "fig4_v0.2.tsv",
-                            "V~xx = 0.2 ensemble and the linear model with the 0.05 parameters",
-                            &set[1], &lin) != 0)
-    goto done;
-  printf("fig4: %.1f s\n", fig_now() - t_start);
-  ok = 1;
-  if (fig_plot(&a, "fig4") != 0) ok = 0;
 done:
   if (t) fig_tsv_close(t);
   free(res[0]);

@@ -47,67 +47,32 @@ typedef struct {
   steady_options so;
 } fig5_params;
 
+/* The sizes of each scale: n, the DeltaLambda/Lambda0 and rate lists, the
+ * preparation time and the plateau test (steady.h). */
+static const struct {
+  int n, n_dl, n_rate;
+  double dl[MAX_DL], rate[MAX_RATE], prepare;
+  steady_options so; /* sample_dt, window, tol, t_max, t_avg, n_series, ckpt_every */
+} fig5_scales[3] = {
+    {6, 2, 2, {0.3, 0.5}, {0.02, 0.05}, 2, {0.1, 2, 0.02, 4, 2, 20, 1}},
+    {10, 5, 4, {0.2, 0.25, 0.3, 0.4, 0.5}, {0.005, 0.01, 0.02, 0.05}, 20,
+     {0.2, 20, 0.01, 100, 40, 100, 20}},
+    {30, 6, 7, {0.2, 0.25, 0.3, 0.35, 0.4, 0.5}, {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1},
+     50, {0.2, 50, 0.01, 1e4, 100, 200, 100}},
+};
+
 static void defaults(fig5_params *p, fig_scale s)
 {
-  static const double dl_paper[] = {0.2, 0.25, 0.3, 0.35, 0.4, 0.5};
-  static const double v_paper[] = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1};
-  static const double dl_quick[] = {0.2, 0.25, 0.3, 0.4, 0.5};
-  static const double v_quick[] = {0.005, 0.01, 0.02, 0.05};
-  static const double dl_smoke[] = {0.3, 0.5};
-  static const double v_smoke[] = {0.02, 0.05};
-  const double *dl, *v;
-  int i;
+  int k = s == FIG_SMOKE ? 0 : s == FIG_QUICK ? 1 : 2, i;
   memset(p, 0, sizeof *p);
   p->dt = 0.01;
-  p->so.sample_dt = 0.2;
-  p->so.n_series = 100;
-  switch (s) {
-  case FIG_SMOKE:
-    p->n = 6;
-    p->n_dl = 2;
-    p->n_rate = 2;
-    dl = dl_smoke;
-    v = v_smoke;
-    p->prepare = 2;
-    p->so.sample_dt = 0.1;
-    p->so.window = 2;
-    p->so.tol = 0.02;
-    p->so.t_max = 4;
-    p->so.t_avg = 2;
-    p->so.ckpt_every = 1;
-    p->so.n_series = 20;
-    break;
-  case FIG_QUICK:
-    p->n = 10;
-    p->n_dl = 5;
-    p->n_rate = 4;
-    dl = dl_quick;
-    v = v_quick;
-    p->prepare = 20;
-    p->so.window = 20;
-    p->so.tol = 0.01;
-    p->so.t_max = 100;
-    p->so.t_avg = 40;
-    p->so.ckpt_every = 20;
-    break;
-  case FIG_PAPER:
-  default:
-    p->n = 30;
-    p->n_dl = 6;
-    p->n_rate = 7;
-    dl = dl_paper;
-    v = v_paper;
-    p->prepare = 50;
-    p->so.window = 50;
-    p->so.tol = 0.01;
-    p->so.t_max = 1e4;
-    p->so.t_avg = 100;
-    p->so.ckpt_every = 100;
-    p->so.n_series = 200;
-    break;
-  }
-  for (i = 0; i < p->n_dl; i++) p->dl[i] = dl[i];
-  for (i = 0; i < p->n_rate; i++) p->rate[i] = v[i];
+  p->n = fig5_scales[k].n;
+  p->n_dl = fig5_scales[k].n_dl;
+  p->n_rate = fig5_scales[k].n_rate;
+  p->prepare = fig5_scales[k].prepare;
+  p->so = fig5_scales[k].so;
+  for (i = 0; i < p->n_dl; i++) p->dl[i] = fig5_scales[k].dl[i];
+  for (i = 0; i < p->n_rate; i++) p->rate[i] = fig5_scales[k].rate[i];
 }
 
 /* Table II (App. D convention, like libvertex). NAN if d is not a row. */

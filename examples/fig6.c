@@ -139,21 +139,13 @@ int main(int argc, char **argv)
   }
   pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
   fit_variants(t, &nl, set);
-  if (fig_tsv_close(t) != 0) {
+  {
+    static const char *const desc[2] = {
+        "V~xx = 0.05 ensemble and the nonlinear model fitted to both rates",
+        "V~xx = 0.2 ensemble and the nonlinear model fitted to both rates"};
+    ok = pureshear_finish(&a, t, set, &nl, desc, t_start) == 0;
     t = NULL;
-    goto done;
   }
-  t = NULL;
-  if (pureshear_write_model(&a, "fig6_v0.05.tsv",
-                            "V~xx = 0.05 ensemble and the nonlinear model fitted to both rates",
-                            &set[0], &nl) != 0 ||
-      pureshear_write_model(&a, "fig6_v0.2.tsv",
-                            "V~xx = 0.2 ensemble and the nonlinear model fitted to both rates",
-                            &set[1], &nl) != 0)
-    goto done;
-  printf("fig6: %.1f s\n", fig_now() - t_start);
-  ok = 1;
-  if (fig_plot(&a, "fig6") != 0) ok = 0;
 done:
   if (t) fig_tsv_close(t);
   free(res[0]);

@@ -9,67 +9,34 @@
 #define LAMBDA0 VX_TABLE1_LAMBDA0 /* the network's vx_mechanics default */
 #define PI 3.14159265358979323846
 
+/* The sizes of each scale: network, preparation, the psi and rate grids
+ * and the plateau test (steady.h). */
+static const struct {
+  int nx, ny, n_psi, n_rate;
+  double prepare, rate[ACTIVE_MAX_RATE];
+  steady_options so; /* sample_dt, window, tol, t_max, t_avg, n_series, ckpt_every */
+} active_scales[3] = {
+    {4, 16, 3, 3, 2, {0, 0.025, 0.05}, {0.1, 2, 0.02, 3, 2, 25, 1}},
+    {5, 20, 6, 3, 20, {0, 0.025, 0.05}, {0.2, 10, 0.01, 30, 10, 100, 10}},
+    {10, 40, 12, 5, 50, {0, 0.0125, 0.025, 0.0375, 0.05}, {0.2, 10, 0.01, 30, 10, 100, 10}},
+};
+
 void active_defaults(active_params *p, fig_scale scale, int realizations)
 {
-  static const double r_paper[] = {0, 0.0125, 0.025, 0.0375, 0.05};
-  static const double r_quick[] = {0, 0.025, 0.05};
-  static const double r_smoke[] = {0, 0.025, 0.05};
-  const double *r;
-  int i, npsi;
+  int k = scale == FIG_SMOKE ? 0 : scale == FIG_QUICK ? 1 : 2, i;
   memset(p, 0, sizeof *p);
   p->sigma_a = 0.04;
   p->noise = 0.5;
   p->dt = 0.01;
   p->R = realizations > 0 ? realizations : 1;
-  p->so.sample_dt = 0.2;
-  p->so.n_series = 100;
-  switch (scale) {
-  case FIG_SMOKE:
-    p->nx = 4;
-    p->ny = 16;
-    p->prepare = 2;
-    npsi = 3;
-    p->n_rate = 3;
-    r = r_smoke;
-    p->so.sample_dt = 0.1;
-    p->so.window = 2;
-    p->so.tol = 0.02;
-    p->so.t_max = 3;
-    p->so.t_avg = 2;
-    p->so.ckpt_every = 1;
-    p->so.n_series = 25;
-    break;
-  case FIG_QUICK:
-    p->nx = 5;
-    p->ny = 20;
-    p->prepare = 20;
-    npsi = 6;
-    p->n_rate = 3;
-    r = r_quick;
-    p->so.window = 10;
-    p->so.tol = 0.01;
-    p->so.t_max = 30;
-    p->so.t_avg = 10;
-    p->so.ckpt_every = 10;
-    break;
-  case FIG_PAPER:
-  default:
-    p->nx = 10;
-    p->ny = 40;
-    p->prepare = 50;
-    npsi = 12;
-    p->n_rate = 5;
-    r = r_paper;
-    p->so.window = 10;
-    p->so.tol = 0.01;
-    p->so.t_max = 30;
-    p->so.t_avg = 10;
-    p->so.ckpt_every = 10;
-    break;
-  }
-  p->n_psi = npsi;
-  for (i = 0; i < npsi; i++) p->psi[i] = PI * i / npsi;
-  for (i = 0; i < p->n_rate; i++) p->rate[i] = r[i];
+  p->nx = active_scales[k].nx;
+  p->ny = active_scales[k].ny;
+  p->prepare = active_scales[k].prepare;
+  p->n_psi = active_scales[k].n_psi;
+  p->n_rate = active_scales[k].n_rate;
+  p->so = active_scales[k].so;
+  for (i = 0; i < p->n_psi; i++) p->psi[i] = PI * i / p->n_psi;
+  for (i = 0; i < p->n_rate; i++) p->rate[i] = active_scales[k].rate[i];
 }
 
 static int make_tag(const active_params *p, fig_scale scale, char *buf, size_t size)

@@ -498,3 +498,18 @@ int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
   }
   return 0;
 }
+
+int pureshear_finish(const fig_args *a, fig_tsv *t, const pureshear_set *set,
+                     const vx_continuum_model *model, const char *const desc[2], double t_start)
+{
+  static const char *const rate[2] = {"0.05", "0.2"};
+  char file[128];
+  int g;
+  if (t && fig_tsv_close(t) != 0) return -1;
+  for (g = 0; g < 2; g++) {
+    snprintf(file, sizeof file, "%s_v%s.tsv", a->name, rate[g]);
+    if (pureshear_write_model(a, file, desc[g], &set[g], model) != 0) return -1;
+  }
+  printf("%s: %.1f s\n", a->name, fig_now() - t_start);
+  return fig_plot(a, a->name);
+}

@@ -134,6 +134,14 @@ int pureshear_jackknife(const vx_continuum_model *best, const vx_continuum_fit_r
                         unsigned long free, const pureshear_set *sets, int n_sets,
                         double se[VX_FIT_MAX_PARAMS]);
 
+/** The end of fig4 and fig6: close the fit TSV `t` (NULL: nothing to
+ *  close), write NAME_v0.05.tsv and NAME_v0.2.tsv (the two ensembles of
+ *  set[0..1] with `model`, described by desc[0], desc[1]), print the run
+ *  time since t_start and draw NAME.png. Returns 0, or -1 (message
+ *  printed). */
+int pureshear_finish(const fig_args *a, fig_tsv *t, const pureshear_set *set,
+                     const vx_continuum_model *model, const char *const desc[2], double t_start);
+
 /** Write OUT/FILE: the data (mean, SE of Q_xx dual, Sigma~_xx, T + D dual)
  *  next to `model` integrated over the same protocol: q_xx, mu_s q_xx and
  *  the cumulative rearrangement shear int r dt = V~ - (q - q0). */
