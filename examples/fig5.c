@@ -117,7 +117,7 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
   double total = p->prepare + p->so.t_max + p->so.t_avg;
   vx_network *net = NULL;
   vx_protocol *pr = NULL;
-  vx_protocol_options o;
+  int started;
   char who[128];
   (void)a;
   snprintf(who, sizeof who, "fig5 realization %d (DeltaLambda/Lambda0 = %g, V~xy = %g, seed %lu)",
@@ -128,17 +128,9 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
       fprintf(stderr, "%s: vx_network_create_hexagonal: %s\n", who, vx_last_error());
       goto done;
     }
-    vx_protocol_options_init(&o);
-    o.dt = p->dt;
-    o.delta_lambda = 0.5 * LAMBDA0;
-    o.seed = task->seed;
-    if (vx_protocol_create(&pr, net, &o) != VX_OK ||
-        vx_protocol_set_box(pr, VX_BOX_FIXED, 0.0) != VX_OK) {
-      fprintf(stderr, "%s: vx_protocol_create: %s\n", who, vx_last_error());
-      goto done;
-    }
-    if (steady_prepare(pr, task, who, p->prepare, p->dt, total, &p->so)) {
-      rc = 0; /* a failed run, recorded */
+    if ((started = steady_start(&pr, net, task, who, p->dt, 0.5 * LAMBDA0, p->prepare, total,
+                                &p->so)) != 0) {
+      rc = started < 0; /* 1: a failed run, recorded */
       goto done;
     }
   }
@@ -438,19 +430,11 @@ int main(int argc, char **argv)
   fig_tsv_columns(t, "dl[1]", "v0[1/tau]", "realization[1]", "t[tau]", "Qxx[1]", "Qxy[1]",
                   "t_plateau[tau]", NULL);
   for (i = 0; i < npt * R; i++) {
-    const double *row = res + (size_t)i * size;
-    int pt = i / R, b;
-    double bin = (p.so.t_max + p.so.t_avg) / p.so.n_series;
-    for (b = 0; b < p.so.n_series; b++) {
-      if (isnan(row[SS_NFIELD + b])) continue;
-      fprintf(fig_tsv_file(t), "%g\t%g\t%d\t%.4g", p.dl[pt / p.n_rate], p.rate[pt % p.n_rate],
-              i % R, (b + 0.5) * bin);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + p.so.n_series + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_T_PLATEAU], 0);
-      fputc('\n', fig_tsv_file(t));
-    }
-    fprintf(fig_tsv_file(t), "\n");
+    char prefix[96];
+    int pt = i / R;
+    snprintf(prefix, sizeof prefix, "%g\t%g\t%d", p.dl[pt / p.n_rate], p.rate[pt % p.n_rate],
+             i % R);
+    steady_put_series(fig_tsv_file(t), prefix, res + (size_t)i * size, &p.so);
   }
   if (fig_tsv_close(t) != 0) goto fail;
 

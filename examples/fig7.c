@@ -62,15 +62,9 @@ int main(int argc, char **argv)
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   memset(&fr, 0, sizeof fr);
   memset(&fit, 0, sizeof fit);
-  active_defaults(&p, a.scale, a.realizations);
-  size = steady_result_size(&p.so);
-  res = malloc((size_t)p.n_psi * p.n_rate * p.R * size * sizeof *res);
-  if (!res) {
-    fprintf(stderr, "fig7: error: out of memory\n");
-    return fig_finish(&a, 1);
-  }
   t_start = fig_now();
-  if (active_run(&a, &p, res) != 0) goto fail;
+  if (!(res = active_sweep(&a, &p))) return fig_finish(&a, 1);
+  size = steady_result_size(&p.so);
   wall = fig_now() - t_start;
   if (!fig_is_root(&a)) {
     free(res);
@@ -202,19 +196,11 @@ int main(int argc, char **argv)
   fig_tsv_columns(t, "psi[rad]", "v0[1/tau]", "realization[1]", "t[tau]", "Qxx[1]", "Qxy[1]",
                   "t_plateau[tau]", NULL);
   for (i = 0; i < p.n_psi * p.n_rate * p.R; i++) {
-    const double *row = res + (size_t)i * size;
-    int pt = i / p.R, b;
-    double bin = (p.so.t_max + p.so.t_avg) / p.so.n_series;
-    for (b = 0; b < p.so.n_series; b++) {
-      if (isnan(row[SS_NFIELD + b])) continue;
-      fprintf(fig_tsv_file(t), "%.6f\t%g\t%d\t%.4g", p.psi[pt / p.n_rate],
-              p.rate[pt % p.n_rate], i % p.R, (b + 0.5) * bin);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + p.so.n_series + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_T_PLATEAU], 0);
-      fputc('\n', fig_tsv_file(t));
-    }
-    fprintf(fig_tsv_file(t), "\n");
+    char prefix[96];
+    int pt = i / p.R;
+    snprintf(prefix, sizeof prefix, "%.6f\t%g\t%d", p.psi[pt / p.n_rate], p.rate[pt % p.n_rate],
+             i % p.R);
+    steady_put_series(fig_tsv_file(t), prefix, res + (size_t)i * size, &p.so);
   }
   if (fig_tsv_close(t) != 0) goto fail;
 

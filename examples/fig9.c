@@ -53,7 +53,7 @@ int main(int argc, char **argv)
   vx_continuum_model fit, paper;
   double *res = NULL, *buf = NULL, rse[5], fse[3] = {NAN, NAN, NAN}, scale = NAN;
   double *q, *dphi, *s, *ssig;
-  int ip, ir, i, rc, n, size, have_fit = 0, have_rfit, st;
+  int ip, ir, i, rc, n, have_fit = 0, have_rfit, st;
   fig_tsv *t;
 
   rc = fig_parse(&a, argc, argv, "fig9",
@@ -69,16 +69,12 @@ int main(int argc, char **argv)
     fprintf(stderr, "fig9: error: --mu-s must be positive\n");
     return fig_finish(&a, 1);
   }
-  active_defaults(&p, a.scale, a.realizations);
-  size = steady_result_size(&p.so);
+  if (!(res = active_sweep(&a, &p))) goto fail;
   n = p.n_psi * p.n_rate;
-  res = malloc((size_t)n * p.R * size * sizeof *res);
-  buf = malloc((size_t)n * 7 * sizeof *buf);
-  if (!res || !buf) {
+  if (!(buf = malloc((size_t)n * 7 * sizeof *buf))) {
     fprintf(stderr, "fig9: error: out of memory\n");
     goto fail;
   }
-  if (active_run(&a, &p, res) != 0) goto fail;
   if (!fig_is_root(&a)) {
     free(res);
     free(buf);

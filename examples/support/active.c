@@ -59,8 +59,8 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
   double total = p->prepare + p->so.t_max + p->so.t_avg;
   vx_network *net = NULL;
   vx_protocol *pr = NULL;
-  vx_protocol_options o;
   vx_mechanics mech;
+  int started;
   char who[160];
   (void)a;
   snprintf(who, sizeof who, "active realization %d (psi = %.4f, V~xx = %g, seed %lu)",
@@ -74,17 +74,9 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
       fprintf(stderr, "%s: vx_network_create_hexagonal: %s\n", who, vx_last_error());
       goto done;
     }
-    vx_protocol_options_init(&o);
-    o.dt = p->dt;
-    o.delta_lambda = p->noise * LAMBDA0;
-    o.seed = task->seed;
-    if (vx_protocol_create(&pr, net, &o) != VX_OK ||
-        vx_protocol_set_box(pr, VX_BOX_FIXED, 0.0) != VX_OK) {
-      fprintf(stderr, "%s: vx_protocol_create: %s\n", who, vx_last_error());
-      goto done;
-    }
-    if (steady_prepare(pr, task, who, p->prepare, p->dt, total, &p->so)) {
-      rc = 0; /* a failed run, recorded */
+    if ((started = steady_start(&pr, net, task, who, p->dt, p->noise * LAMBDA0, p->prepare,
+                                total, &p->so)) != 0) {
+      rc = started < 0; /* 1: a failed run, recorded */
       goto done;
     }
   }
@@ -276,4 +268,20 @@ vx_status active_fit_reduced(const active_params *p, const double *results,
     if (k >= 0 && k < 5) se[k] = fit->std_error[i] * scale;
   }
   return VX_OK;
+}
+
+double *active_sweep(const fig_args *a, active_params *p)
+{
+  double *res;
+  active_defaults(p, a->scale, a->realizations);
+  res = malloc((size_t)p->n_psi * p->n_rate * p->R * steady_result_size(&p->so) * sizeof *res);
+  if (!res) {
+    fprintf(stderr, "%s: error: out of memory\n", a->name);
+    return NULL;
+  }
+  if (active_run(a, p, res) != 0) {
+    free(res);
+    return NULL;
+  }
+  return res;
 }

@@ -44,6 +44,11 @@ void active_defaults(active_params *p, fig_scale scale, int realizations);
  *  steady_result_size(&p->so) doubles. Returns 0 on success. */
 int active_run(const fig_args *a, const active_params *p, double *results);
 
+/** The sweep of the program's scale: *p from active_defaults(), and its
+ *  results (active_run()) in a new array the caller frees; NULL on failure
+ *  (message printed). */
+double *active_sweep(const fig_args *a, active_params *p);
+
 /** Ensemble mean and SE of steady.h field f at point (ip, ir): SE over
  *  realizations, or with R = 1 the run's batch SE field fse (-1: NAN). */
 void active_point(const active_params *p, const double *results, int ip, int ir, int f, int fse,

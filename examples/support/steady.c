@@ -501,3 +501,34 @@ done:
   free(buf);
   return rc;
 }
+
+int steady_start(vx_protocol **pr, vx_network *net, fig_task *task, const char *who, double dt,
+                 double delta_lambda, double t_prepare, double total, const steady_options *o)
+{
+  vx_protocol_options po;
+  vx_protocol_options_init(&po);
+  po.dt = dt;
+  po.delta_lambda = delta_lambda;
+  po.seed = task->seed;
+  if (vx_protocol_create(pr, net, &po) != VX_OK ||
+      vx_protocol_set_box(*pr, VX_BOX_FIXED, 0.0) != VX_OK) {
+    fprintf(stderr, "%s: vx_protocol_create: %s\n", who, vx_last_error());
+    return -1;
+  }
+  return steady_prepare(*pr, task, who, t_prepare, dt, total, o) ? 1 : 0;
+}
+
+void steady_put_series(FILE *f, const char *prefix, const double *row, const steady_options *o)
+{
+  double bin = (o->t_max + o->t_avg) / o->n_series;
+  int b;
+  for (b = 0; b < o->n_series; b++) {
+    if (isnan(row[SS_NFIELD + b])) continue;
+    fprintf(f, "%s\t%.4g", prefix, (b + 0.5) * bin);
+    steady_put(f, row[SS_NFIELD + b], 0);
+    steady_put(f, row[SS_NFIELD + o->n_series + b], 0);
+    steady_put(f, row[SS_T_PLATEAU], 0);
+    fputc('\n', f);
+  }
+  fprintf(f, "\n");
+}

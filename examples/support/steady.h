@@ -111,4 +111,18 @@ int steady_measure(vx_protocol *pr, vx_network *net, vx_box_mode mode, double ra
 /* Mark `out` (n values) as a failed run at time t. */
 void steady_failed(double *out, int n, double t);
 
+/* A fresh run on net (the caller's hexagons): a protocol with time step
+ * dt, tension noise delta_lambda and the task's seed in a fixed box
+ * (*pr, which borrows net), prepared with steady_prepare. Returns 0 when
+ * ready to measure, 1 when the preparation failed and the failure is
+ * recorded in the task's result (a result, not an error), -1 on an error
+ * (message printed, naming who). */
+int steady_start(vx_protocol **pr, vx_network *net, fig_task *task, const char *who, double dt,
+                 double delta_lambda, double t_prepare, double total, const steady_options *o);
+
+/* The stored Q(t) bins of one run (row: the steady_measure result): one
+ * line "PREFIX\tt\tQxx\tQxy\tt_plateau" per bin with data, t the bin's
+ * centre, then an empty line. */
+void steady_put_series(FILE *f, const char *prefix, const double *row, const steady_options *o);
+
 #endif
