@@ -7,22 +7,6 @@
 
 #include "testutil.h"
 
-static char *slurp(const char *path, size_t *n)
-{
-  FILE *f = fopen(path, "rb");
-  char *b;
-  long sz;
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  sz = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  b = malloc((size_t)sz + 1);
-  *n = fread(b, 1, (size_t)sz, f);
-  b[*n] = 0;
-  fclose(f);
-  return b;
-}
-
 static vx_network *sample(void)
 {
   vx_network *net;
@@ -73,7 +57,7 @@ static char *sample_file(vx_network **net_out, size_t *n)
   vx_network *net = sample();
   char *buf;
   VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "write");
-  buf = slurp("io_sample.vxn", n);
+  buf = vxt_slurp("io_sample.vxn", n);
   if (net_out) *net_out = net;
   else vx_network_destroy(net);
   return buf;
@@ -177,27 +161,23 @@ static void test_targeted(void)
     back = NULL;
     VXT_STATUS(vx_network_read_buffer(&back, e, strlen(e)), VX_ERR_VERSION, "future version");
     free(e);
-    e = edit(buf, "vertices 24", "vertices 99999999");
-    expect_format(e, "vertex count larger than the file");
-    free(e);
-    e = edit(buf, "bonds 36", "bonds 35");
-    expect_format(e, "bond count one short");
-    free(e);
-    e = edit(buf, "cells 12", "cells 11");
-    expect_format(e, "cell count one short");
-    free(e);
-    e = edit(buf, "mechanics 0x1p+0", "mechanics nan");
-    expect_format(e, "NaN parameter");
-    free(e);
-    e = edit(buf, "mechanics 0x1p+0", "mechanics -0x1p+0");
-    expect_format(e, "negative K");
-    free(e);
-    e = edit(buf, "\nbonds 36\n0 ", "\nbonds 36\n77 ");
-    expect_format(e, "vertex index out of range");
-    free(e);
-    e = edit(buf, "\nend", "\nen");
-    expect_format(e, "missing end");
-    free(e);
+    static const struct {
+      const char *from, *to, *what;
+    } bad[] = {
+        {"vertices 24", "vertices 99999999", "vertex count larger than the file"},
+        {"bonds 36", "bonds 35", "bond count one short"},
+        {"cells 12", "cells 11", "cell count one short"},
+        {"mechanics 0x1p+0", "mechanics nan", "NaN parameter"},
+        {"mechanics 0x1p+0", "mechanics -0x1p+0", "negative K"},
+        {"\nbonds 36\n0 ", "\nbonds 36\n77 ", "vertex index out of range"},
+        {"\nend", "\nen", "missing end"},
+    };
+    size_t k;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+      e = edit(buf, bad[k].from, bad[k].to);
+      expect_format(e, bad[k].what);
+      free(e);
+    }
     expect_format("", "empty input");
     expect_format("libvertex-network", "no version");
     expect_format("hello world", "not a network file");
@@ -284,11 +264,11 @@ static void test_io_errors(void)
    * file behind (the write goes to a temporary file renamed at the end) */
   {
     size_t n2;
-    char *before = slurp("io_sample.vxn", &n), *after;
+    char *before = vxt_slurp("io_sample.vxn", &n), *after;
     FILE *f;
     VXT_STATUS(vx_network_write(net, "io_sample.vxn/inside"), VX_ERR_IO,
                "write below a regular file fails");
-    after = slurp("io_sample.vxn", &n2);
+    after = vxt_slurp("io_sample.vxn", &n2);
     VXT_CHECK(after && n == n2 && memcmp(before, after, n) == 0, "previous file intact");
     VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "rewrite in place");
     f = popen("ls io_sample.vxn.tmp.* 2>/dev/null | wc -l", "r");

@@ -20,26 +20,6 @@ static char dir[256];
 
 static int file_exists(const char *path) { return access(path, F_OK) == 0; }
 
-static unsigned char *slurp(const char *path, size_t *n)
-{
-  FILE *f = fopen(path, "rb");
-  unsigned char *b;
-  long len;
-  *n = 0;
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  b = malloc((size_t)len + 1);
-  if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-    free(b);
-    b = NULL;
-  }
-  fclose(f);
-  *n = (size_t)len;
-  return b;
-}
-
 static vx_network *relaxed(void)
 {
   vx_network *net = NULL;
@@ -104,7 +84,7 @@ static void protocol_fault(void (*inject)(vx_protocol *), const char *name, int 
   vx_network *net = relaxed();
   vx_protocol *p = NULL;
   vx_protocol_options o;
-  unsigned char *before, *after;
+  char *before, *after;
   size_t nb, na;
   vx_status st;
   snprintf(path, sizeof path, "%s/numeric-%ld.ckpt", dir, (long)getpid());
@@ -119,7 +99,7 @@ static void protocol_fault(void (*inject)(vx_protocol *), const char *name, int 
   }
   VXT_STATUS(vx_protocol_step(p), VX_OK, "a good step");
   VXT_STATUS(vx_protocol_save(p, path), VX_OK, "a good checkpoint");
-  before = slurp(path, &nb);
+  before = vxt_slurp(path, &nb);
   inject(p);
   if (step_detects) {
     char label[256];
@@ -133,7 +113,7 @@ static void protocol_fault(void (*inject)(vx_protocol *), const char *name, int 
   VXT_CHECK((st == VX_ERR_NUMERIC || st == VX_ERR_TOPOLOGY) && strstr(vx_last_error(), name),
             "%s: vx_protocol_save refuses (%s: %s), names '%s'", what, vx_status_string(st),
             vx_last_error(), name);
-  after = slurp(path, &na);
+  after = vxt_slurp(path, &na);
   VXT_CHECK(before && after && nb == na && memcmp(before, after, nb) == 0,
             "%s: the previous checkpoint is bitwise intact (%zu bytes)", what, na);
   free(before);

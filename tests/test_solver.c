@@ -42,39 +42,6 @@ static vx_status relax(vx_network *net, vx_method m, double tol, int maxit, vx_r
   return r;
 }
 
-/* Max vertex distance between two relaxed copies after removing the mean
- * translation (the minimum is defined up to a translation). */
-static double distance(const vx_network *a, const vx_network *b)
-{
-  size_t n = vx_network_vertex_count(a), v;
-  double *xa = malloc(2 * n * sizeof(double)), *xb = malloc(2 * n * sizeof(double));
-  double mx = 0, my = 0, d = 0, lx, ly, s;
-  vx_network_box(a, &lx, &ly, &s);
-  vx_network_get_positions(a, xa);
-  vx_network_get_positions(b, xb);
-  /* differences folded into the box by the minimum image (both are wrapped) */
-  for (v = 0; v < n; v++) {
-    double dx = xb[2 * v] - xa[2 * v], dy = xb[2 * v + 1] - xa[2 * v + 1];
-    double ky = round(dy / ly);
-    dx -= s * ky;
-    dy -= ly * ky;
-    dx -= lx * round(dx / lx);
-    xa[2 * v] = dx;
-    xa[2 * v + 1] = dy;
-    mx += dx;
-    my += dy;
-  }
-  mx /= (double)n;
-  my /= (double)n;
-  for (v = 0; v < n; v++) {
-    double e = hypot(xa[2 * v] - mx, xa[2 * v + 1] - my);
-    if (e > d) d = e;
-  }
-  free(xa);
-  free(xb);
-  return d;
-}
-
 static void test_quadratic(void)
 {
   /* Run Newton for k = 1, 2, ... iterations from the same start: the
@@ -118,7 +85,7 @@ static void test_30x30(void)
     int gsl = others[i] == VX_METHOD_BFGS || others[i] == VX_METHOD_CG;
     net = noisy(30, 30, 42);
     r = relax(net, others[i], 1e-10, 0, &st);
-    d = distance(ref, net);
+    d = vxt_distance(ref, net);
     dW = fabs(vx_network_energy(net) - vx_network_energy(ref));
     if (!gsl) {
       /* f < 1e-10 and a smallest Hessian eigenvalue ~1e-3 bound the
@@ -305,7 +272,7 @@ static void test_disordered_start(void)
             "fallbacks 0x%x",
             vx_status_string(r), st.max_force, st.iterations, (unsigned)st.fallbacks);
   r = relax(b, VX_METHOD_FIRE, 1e-10, 0, &st);
-  d = distance(a, b);
+  d = vxt_distance(a, b);
   /* the same minimum: both at f < 1e-10, distance bound as in test_30x30 */
   VXT_CHECK(r == VX_OK && d < 1e-6, "FIRE reaches Newton's minimum: %s, distance %.2e",
             vx_status_string(r), d);
@@ -362,7 +329,7 @@ static void test_30x30_disordered(void)
             vx_network_max_force(b), vx_status_string(r), st.max_force, st.iterations,
             st.factorizations);
   r = relax(b, VX_METHOD_FIRE, 1e-10, 0, &st);
-  d = distance(a, b);
+  d = vxt_distance(a, b);
   VXT_CHECK(r == VX_OK && d < 1e-6, "FIRE reaches the same minimum: %s, %d steps, distance %.2e",
             vx_status_string(r), st.iterations, d);
   free(xy);

@@ -62,35 +62,6 @@ static void *run(void *arg)
   return NULL;
 }
 
-static unsigned char *slurp(const char *path, size_t *n)
-{
-  FILE *f = fopen(path, "rb");
-  unsigned char *b = NULL;
-  long len;
-  *n = 0;
-  if (!f) return NULL;
-  if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0) {
-    b = malloc((size_t)len + 1);
-    if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-      free(b);
-      b = NULL;
-    }
-    *n = (size_t)len;
-  }
-  fclose(f);
-  return b;
-}
-
-static int same_file(const char *a, const char *b)
-{
-  size_t na, nb;
-  unsigned char *x = slurp(a, &na), *y = slurp(b, &nb);
-  int same = x && y && na == nb && memcmp(x, y, na) == 0;
-  free(x);
-  free(y);
-  return same;
-}
-
 /* Two protocol runs one after the other and on two threads at once give
  * bitwise the same results (no global mutable state). */
 static void test_two_threads(void)
@@ -123,11 +94,11 @@ static void test_two_threads(void)
     VXT_CHECK(memcmp(&seq[i].shear_xy, &par[i].shear_xy, sizeof(double)) == 0,
               "run %d: analyser total shear bitwise equal (%.17g, %.17g)", i, seq[i].shear_xy,
               par[i].shear_xy);
-    VXT_CHECK(same_file(seq[i].path, par[i].path),
+    VXT_CHECK(vxt_same_file(seq[i].path, par[i].path),
               "run %d: threaded checkpoint bitwise equal to the sequential one", i);
   }
   /* different seeds give different runs (the comparison is not vacuous) */
-  VXT_CHECK(!same_file(seq[0].path, seq[1].path), "the two seeds give different checkpoints");
+  VXT_CHECK(!vxt_same_file(seq[0].path, seq[1].path), "the two seeds give different checkpoints");
   for (i = 0; i < 2; i++) {
     remove(seq[i].path);
     remove(par[i].path);

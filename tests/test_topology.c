@@ -94,38 +94,6 @@ static int identical(const vx_network *a, const vx_network *b)
          a->next_cell_id == b->next_cell_id && a->next_vertex_id == b->next_vertex_id;
 }
 
-/* Largest distance between the positions of vertices with the same index,
- * after removing the mean translation (a relaxed state is defined up to a
- * translation), differences folded by the minimum image. */
-static double distance(const vx_network *a, const vx_network *b)
-{
-  size_t n = a->nv, v;
-  double *d = malloc(2 * n * sizeof(double)), mx = 0, my = 0, dmax = 0, inv[4], det;
-  det = a->h[0] * a->h[3] - a->h[1] * a->h[2];
-  inv[0] = a->h[3] / det;
-  inv[1] = -a->h[1] / det;
-  inv[2] = -a->h[2] / det;
-  inv[3] = a->h[0] / det;
-  for (v = 0; v < n; v++) {
-    double dx = b->pos[2 * v] - a->pos[2 * v], dy = b->pos[2 * v + 1] - a->pos[2 * v + 1];
-    double f0 = round(inv[0] * dx + inv[1] * dy), f1 = round(inv[2] * dx + inv[3] * dy);
-    dx -= a->h[0] * f0 + a->h[1] * f1;
-    dy -= a->h[2] * f0 + a->h[3] * f1;
-    d[2 * v] = dx;
-    d[2 * v + 1] = dy;
-    mx += dx;
-    my += dy;
-  }
-  mx /= (double)n;
-  my /= (double)n;
-  for (v = 0; v < n; v++) {
-    double e = hypot(d[2 * v] - mx, d[2 * v + 1] - my);
-    if (e > dmax) dmax = e;
-  }
-  free(d);
-  return dmax;
-}
-
 static size_t count_high_order(const vx_network *net)
 {
   size_t v, n = 0;
@@ -257,7 +225,7 @@ static void test_forced_t1_reverse(void)
   VXT_STATUS(vx_network_check(net), VX_OK, "invariants after the reverse T1");
   VXT_CHECK(same_topology(net, ref), "the original topology is restored");
   VXT_STATUS(relax(net, 1e-12, &rs), VX_OK, "relaxes back");
-  d = distance(net, ref);
+  d = vxt_distance(net, ref);
   /* Newton stops at max force 1e-12; the softest non-translational mode of
    * a 6x6 network has stiffness ~1e-2, so positions agree to ~1e-10 */
   VXT_CHECK(d < 1e-9, "original positions restored: max |dR| = %.3g < 1e-9", d);
@@ -547,7 +515,7 @@ static void t1_round_trip(const vx_network *net0, size_t b, const char *what)
   vx_network_set_tension(net, b, net0->tension[b]);
   VXT_CHECK(same_topology(net, net0), "%s: topology restored", what);
   VXT_STATUS(relax(net, 1e-12, &rs), VX_OK, "relaxes after the reverse T1");
-  d = distance(net, net0);
+  d = vxt_distance(net, net0);
   VXT_CHECK(d < 1e-9, "%s: positions restored, max |dR| = %.3g < 1e-9", what, d);
   vx_network_destroy(net);
 }

@@ -1,6 +1,7 @@
 #include "testutil.h"
 
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,6 +37,80 @@ int vxt_finish(const char *suite)
 {
   printf("%s: %d passed, %d failed\n", suite, vxt_checks - vxt_failures, vxt_failures);
   return vxt_failures ? 1 : 0;
+}
+
+char *vxt_slurp(const char *path, size_t *n)
+{
+  FILE *f = fopen(path, "rb");
+  char *b = NULL;
+  long len;
+  *n = 0;
+  if (!f) return NULL;
+  if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0) {
+    b = malloc((size_t)len + 1);
+    if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
+      free(b);
+      b = NULL;
+    }
+    if (b) {
+      b[len] = 0;
+      *n = (size_t)len;
+    }
+  }
+  fclose(f);
+  return b;
+}
+
+int vxt_same_file(const char *a, const char *b)
+{
+  size_t na, nb;
+  char *x = vxt_slurp(a, &na), *y = vxt_slurp(b, &nb);
+  int same = x && y && na == nb && memcmp(x, y, na) == 0;
+  free(x);
+  free(y);
+  return same;
+}
+
+double vxt_distance(const vx_network *a, const vx_network *b)
+{
+  size_t n = vx_network_vertex_count(a), v;
+  double *xa, *xb, mx = 0, my = 0, dmax = 0, inv[4], det;
+  vx_tensor h;
+  if (n != vx_network_vertex_count(b)) return NAN;
+  xa = malloc(2 * (n + 1) * sizeof(double));
+  xb = malloc(2 * (n + 1) * sizeof(double));
+  if (!xa || !xb) {
+    free(xa);
+    free(xb);
+    return NAN;
+  }
+  vx_network_get_positions(a, xa);
+  vx_network_get_positions(b, xb);
+  vx_network_box_matrix(a, &h);
+  det = h.xx * h.yy - h.xy * h.yx;
+  inv[0] = h.yy / det;
+  inv[1] = -h.xy / det;
+  inv[2] = -h.yx / det;
+  inv[3] = h.xx / det;
+  for (v = 0; v < n; v++) {
+    double dx = xb[2 * v] - xa[2 * v], dy = xb[2 * v + 1] - xa[2 * v + 1];
+    double f0 = round(inv[0] * dx + inv[1] * dy), f1 = round(inv[2] * dx + inv[3] * dy);
+    dx -= h.xx * f0 + h.xy * f1;
+    dy -= h.yx * f0 + h.yy * f1;
+    xa[2 * v] = dx;
+    xa[2 * v + 1] = dy;
+    mx += dx;
+    my += dy;
+  }
+  mx /= (double)(n ? n : 1);
+  my /= (double)(n ? n : 1);
+  for (v = 0; v < n; v++) {
+    double e = hypot(xa[2 * v] - mx, xa[2 * v + 1] - my);
+    if (e > dmax) dmax = e;
+  }
+  free(xa);
+  free(xb);
+  return dmax;
 }
 
 double vxt_uniform(vxt_rng *r)

@@ -51,6 +51,18 @@ typedef struct {
  * NAME that selects no case). */
 int vxt_main(int argc, char **argv, const char *suite, const vxt_case *cases, size_t n);
 
+/* The whole file at path, NUL-terminated (its size in *n), or NULL (and
+ * *n = 0) if it cannot be read; the caller frees. */
+char *vxt_slurp(const char *path, size_t *n);
+/* 1 if the two files exist and are bitwise equal. */
+int vxt_same_file(const char *a, const char *b);
+/* Largest distance between the positions of vertices with the same index
+ * of two networks with the same vertices, after removing the mean
+ * translation (a relaxed state is defined up to one), each difference
+ * folded by the minimum image of a's box. NAN if the vertex counts differ
+ * or memory runs out. */
+double vxt_distance(const vx_network *a, const vx_network *b);
+
 /* Deterministic uniform [0,1) and normal random numbers for tests. */
 typedef struct { unsigned long long s; } vxt_rng;
 double vxt_uniform(vxt_rng *r);
