@@ -210,11 +210,118 @@ static vx_status vx__read_attributes(vx_reader *r, vx_network *net, vx__field_ki
   return VX_OK;
 }
 
+/* The header of the network section: box, mechanics, the next ids. */
+static vx_status vx__parse_head(vx_reader *r, double h[4], vx_mechanics *m, long *nci, long *nvi)
+{
+  vx_status st;
+  size_t k;
+  if ((st = vx__read_keyword(r, "box")) != VX_OK) return st;
+  for (k = 0; k < 4; k++)
+    if ((st = vx__read_double(r, "box matrix entry", &h[k])) != VX_OK) return st;
+  if (!(h[0] * h[3] - h[1] * h[2] > 0))
+    return vx__fail(VX_ERR_FORMAT, "line %ld: box matrix has det h = %g <= 0", r->line,
+                    h[0] * h[3] - h[1] * h[2]);
+  if ((st = vx__read_keyword(r, "mechanics")) != VX_OK ||
+      (st = vx__read_double(r, "K", &m->K)) != VX_OK ||
+      (st = vx__read_double(r, "A0", &m->A0)) != VX_OK ||
+      (st = vx__read_double(r, "Gamma", &m->Gamma)) != VX_OK ||
+      (st = vx__read_double(r, "Lambda0", &m->Lambda0)) != VX_OK ||
+      (st = vx__read_double(r, "Sigma_a", &m->Sigma_a)) != VX_OK ||
+      (st = vx__read_double(r, "psi", &m->psi)) != VX_OK)
+    return st;
+  if ((st = vx__mechanics_validate(m)) != VX_OK)
+    return vx__fail(VX_ERR_FORMAT, "line %ld: %s", r->line, vx_last_error());
+  if ((st = vx__read_keyword(r, "ids")) != VX_OK ||
+      (st = vx__read_long(r, "next cell id", 0, LONG_MAX, nci)) != VX_OK ||
+      (st = vx__read_long(r, "next vertex id", 0, LONG_MAX, nvi)) != VX_OK)
+    return st;
+
+  return VX_OK;
+}
+
+/* The bond section into net (its vertices read). */
+static vx_status vx__parse_bonds(vx_reader *r, vx_network *net)
+{
+  size_t nv = net->nv, nb, i, left;
+  vx_status st;
+  left = (size_t)(r->end - r->p);
+  if ((st = vx__read_keyword(r, "bonds")) != VX_OK ||
+      (st = vx__read_size(r, "bond count", left / 10 < INT_MAX / 4 ? left / 10 : INT_MAX / 4,
+                          &nb)) != VX_OK)
+    return st;
+  if ((st = vx__network_reserve(net, nv, nb, 1, 1)) != VX_OK) return st;
+  for (i = 0; i < nb; i++) {
+    long a, b, kx, ky;
+    if (nv == 0) {
+      st = vx__fail(VX_ERR_FORMAT, "line %ld: bonds but no vertices", r->line);
+      return st;
+    }
+    if ((st = vx__read_long(r, "bond start vertex", 0, (long)nv - 1, &a)) != VX_OK ||
+        (st = vx__read_long(r, "bond end vertex", 0, (long)nv - 1, &b)) != VX_OK ||
+        (st = vx__read_long(r, "bond shift kx", -VX_MAX_SHIFT, VX_MAX_SHIFT, &kx)) != VX_OK ||
+        (st = vx__read_long(r, "bond shift ky", -VX_MAX_SHIFT, VX_MAX_SHIFT, &ky)) != VX_OK ||
+        (st = vx__read_attributes(r, net, VX__PER_BOND, i)) != VX_OK)
+      return st;
+    net->bond_v[2 * i] = (int)a;
+    net->bond_v[2 * i + 1] = (int)b;
+    net->bond_k[2 * i] = (int)kx;
+    net->bond_k[2 * i + 1] = (int)ky;
+  }
+  net->nb = nb;
+  return VX_OK;
+}
+
+/* The cell section into net (its bonds read); ids below nci. */
+static vx_status vx__parse_cells(vx_reader *r, vx_network *net, long nci)
+{
+  size_t nv = net->nv, nb = net->nb, nc, i, k, ne = 0, left;
+  vx_status st;
+  left = (size_t)(r->end - r->p);
+  if ((st = vx__read_keyword(r, "cells")) != VX_OK ||
+      (st = vx__read_size(r, "cell count", left / 12, &nc)) != VX_OK)
+    return st;
+  if ((st = vx__network_reserve(net, nv, nb, nc, 2 * nb)) != VX_OK) return st;
+  net->cell_start[0] = 0;
+  for (i = 0; i < nc; i++) {
+    long id, e;
+    size_t ns;
+    if ((st = vx__read_long(r, "cell id", 0, nci - 1, &id)) != VX_OK ||
+        (st = vx__read_attributes(r, net, VX__PER_CELL, i)) != VX_OK ||
+        (st = vx__read_size(r, "cell side count", 2 * nb - ne, &ns)) != VX_OK)
+      return st;
+    if (!(net->cK[i] >= 0) || !(net->cA0[i] > 0) || !(net->cGamma[i] >= 0)) {
+      st = vx__fail(VX_ERR_FORMAT, "line %ld: cell %zu needs K >= 0, A0 > 0, Gamma >= 0",
+                    r->line, i);
+      return st;
+    }
+    if (ns < 3) {
+      st = vx__fail(VX_ERR_FORMAT, "line %ld: cell %zu has %zu sides (at least 3)", r->line, i,
+                    ns);
+      return st;
+    }
+    net->cid[i] = id;
+    for (k = 0; k < ns; k++) {
+      if ((st = vx__read_long(r, "cell edge (signed 1-based bond)", -(long)nb, (long)nb, &e)) !=
+          VX_OK)
+        return st;
+      if (e == 0) {
+        st = vx__fail(VX_ERR_FORMAT, "line %ld: cell edge 0 (edges are +-(bond index + 1))",
+                      r->line);
+        return st;
+      }
+      net->cell_edge[ne++] = e > 0 ? VX_EDGE(e - 1, 0) : VX_EDGE(-e - 1, 1);
+    }
+    net->cell_start[i + 1] = ne;
+  }
+  net->nc = nc;
+  return VX_OK;
+}
+
 vx_status vx__network_parse(vx_reader *r, vx_network **out)
 {
   vx_network *net = NULL;
   vx_status st;
-  size_t nv, nb, nc, i, k, ne = 0;
+  size_t nv, i;
   double h[4];
   vx_mechanics m;
   long nci, nvi;
@@ -223,26 +330,7 @@ vx_status vx__network_parse(vx_reader *r, vx_network **out)
 
   *out = NULL;
   vx_mechanics_init(&m);
-  if ((st = vx__read_keyword(r, "box")) != VX_OK) return st;
-  for (k = 0; k < 4; k++)
-    if ((st = vx__read_double(r, "box matrix entry", &h[k])) != VX_OK) return st;
-  if (!(h[0] * h[3] - h[1] * h[2] > 0))
-    return vx__fail(VX_ERR_FORMAT, "line %ld: box matrix has det h = %g <= 0", r->line,
-                    h[0] * h[3] - h[1] * h[2]);
-  if ((st = vx__read_keyword(r, "mechanics")) != VX_OK ||
-      (st = vx__read_double(r, "K", &m.K)) != VX_OK ||
-      (st = vx__read_double(r, "A0", &m.A0)) != VX_OK ||
-      (st = vx__read_double(r, "Gamma", &m.Gamma)) != VX_OK ||
-      (st = vx__read_double(r, "Lambda0", &m.Lambda0)) != VX_OK ||
-      (st = vx__read_double(r, "Sigma_a", &m.Sigma_a)) != VX_OK ||
-      (st = vx__read_double(r, "psi", &m.psi)) != VX_OK)
-    return st;
-  if ((st = vx__mechanics_validate(&m)) != VX_OK)
-    return vx__fail(VX_ERR_FORMAT, "line %ld: %s", r->line, vx_last_error());
-  if ((st = vx__read_keyword(r, "ids")) != VX_OK ||
-      (st = vx__read_long(r, "next cell id", 0, LONG_MAX, &nci)) != VX_OK ||
-      (st = vx__read_long(r, "next vertex id", 0, LONG_MAX, &nvi)) != VX_OK)
-    return st;
+  if ((st = vx__parse_head(r, h, &m, &nci, &nvi)) != VX_OK) return st;
 
   left = (size_t)(r->end - r->p);
   if ((st = vx__read_keyword(r, "vertices")) != VX_OK ||
@@ -265,71 +353,10 @@ vx_status vx__network_parse(vx_reader *r, vx_network **out)
   net->nv = nv;
   if ((st = vx__check_unique(net->vid, nv, "vertex")) != VX_OK) goto fail;
 
-  left = (size_t)(r->end - r->p);
-  if ((st = vx__read_keyword(r, "bonds")) != VX_OK ||
-      (st = vx__read_size(r, "bond count", left / 10 < INT_MAX / 4 ? left / 10 : INT_MAX / 4,
-                          &nb)) != VX_OK)
-    goto fail;
-  if ((st = vx__network_reserve(net, nv, nb, 1, 1)) != VX_OK) goto fail;
-  for (i = 0; i < nb; i++) {
-    long a, b, kx, ky;
-    if (nv == 0) {
-      st = vx__fail(VX_ERR_FORMAT, "line %ld: bonds but no vertices", r->line);
-      goto fail;
-    }
-    if ((st = vx__read_long(r, "bond start vertex", 0, (long)nv - 1, &a)) != VX_OK ||
-        (st = vx__read_long(r, "bond end vertex", 0, (long)nv - 1, &b)) != VX_OK ||
-        (st = vx__read_long(r, "bond shift kx", -VX_MAX_SHIFT, VX_MAX_SHIFT, &kx)) != VX_OK ||
-        (st = vx__read_long(r, "bond shift ky", -VX_MAX_SHIFT, VX_MAX_SHIFT, &ky)) != VX_OK ||
-        (st = vx__read_attributes(r, net, VX__PER_BOND, i)) != VX_OK)
-      goto fail;
-    net->bond_v[2 * i] = (int)a;
-    net->bond_v[2 * i + 1] = (int)b;
-    net->bond_k[2 * i] = (int)kx;
-    net->bond_k[2 * i + 1] = (int)ky;
-  }
-  net->nb = nb;
-
-  left = (size_t)(r->end - r->p);
-  if ((st = vx__read_keyword(r, "cells")) != VX_OK ||
-      (st = vx__read_size(r, "cell count", left / 12, &nc)) != VX_OK)
-    goto fail;
-  if ((st = vx__network_reserve(net, nv, nb, nc, 2 * nb)) != VX_OK) goto fail;
-  net->cell_start[0] = 0;
-  for (i = 0; i < nc; i++) {
-    long id, e;
-    size_t ns;
-    if ((st = vx__read_long(r, "cell id", 0, nci - 1, &id)) != VX_OK ||
-        (st = vx__read_attributes(r, net, VX__PER_CELL, i)) != VX_OK ||
-        (st = vx__read_size(r, "cell side count", 2 * nb - ne, &ns)) != VX_OK)
-      goto fail;
-    if (!(net->cK[i] >= 0) || !(net->cA0[i] > 0) || !(net->cGamma[i] >= 0)) {
-      st = vx__fail(VX_ERR_FORMAT, "line %ld: cell %zu needs K >= 0, A0 > 0, Gamma >= 0",
-                    r->line, i);
-      goto fail;
-    }
-    if (ns < 3) {
-      st = vx__fail(VX_ERR_FORMAT, "line %ld: cell %zu has %zu sides (at least 3)", r->line, i,
-                    ns);
-      goto fail;
-    }
-    net->cid[i] = id;
-    for (k = 0; k < ns; k++) {
-      if ((st = vx__read_long(r, "cell edge (signed 1-based bond)", -(long)nb, (long)nb, &e)) !=
-          VX_OK)
-        goto fail;
-      if (e == 0) {
-        st = vx__fail(VX_ERR_FORMAT, "line %ld: cell edge 0 (edges are +-(bond index + 1))",
-                      r->line);
-        goto fail;
-      }
-      net->cell_edge[ne++] = e > 0 ? VX_EDGE(e - 1, 0) : VX_EDGE(-e - 1, 1);
-    }
-    net->cell_start[i + 1] = ne;
-  }
-  net->nc = nc;
+  if ((st = vx__parse_bonds(r, net)) != VX_OK) goto fail;
+  if ((st = vx__parse_cells(r, net, nci)) != VX_OK) goto fail;
   if ((st = vx__read_keyword(r, "end")) != VX_OK) goto fail;
-  if ((st = vx__check_unique(net->cid, nc, "cell")) != VX_OK) goto fail;
+  if ((st = vx__check_unique(net->cid, net->nc, "cell")) != VX_OK) goto fail;
   /* positions are kept exactly as written (no re-wrapping): a bitwise
    * restart needs the same representation, not just the same geometry */
   if ((st = vx__network_check(net)) != VX_OK) {
