@@ -112,13 +112,12 @@ vx_status vx_continuum_model_init(vx_continuum_model *model, vx_continuum_kind k
 
 vx_status vx__continuum_check_model(const vx_continuum_model *m, const char *fn)
 {
+  vx_status st;
   int i;
   if (!m) return vx__fail(VX_ERR_INVALID_ARG, "%s: model is NULL", fn);
-  if (m->struct_size < sizeof(vx_continuum_model))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_continuum_model.struct_size is %zu, expected %zu: call "
-                    "vx_continuum_model_init()",
-                    fn, m->struct_size, sizeof(vx_continuum_model));
+  if ((st = vx__struct_size_check(fn, "vx_continuum_model", m->struct_size,
+                                   sizeof(vx_continuum_model), 0)) != VX_OK)
+    return st;
   if ((int)m->kind < VX_MODEL_LINEAR || (int)m->kind > VX_MODEL_ANISOTROPIC_NONLINEAR)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: unknown model kind %d", fn, (int)m->kind);
   for (i = 0; i < VX_PARAM_COUNT; i++) {

@@ -54,14 +54,14 @@ void vx_continuum_stress_data_init(vx_continuum_stress_data *data)
 static vx_status vx__check_fit_options(const vx_continuum_fit_options *opts, vx_continuum_fit_options *o,
                                        const char *fn)
 {
+  vx_status st;
   if (!opts) {
     vx_continuum_fit_options_init(o);
     return VX_OK;
   }
-  if (opts->struct_size < sizeof(vx_continuum_fit_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_continuum_fit_options.struct_size is %zu, expected %zu: call vx_continuum_fit_options_init()",
-                    fn, opts->struct_size, sizeof(vx_continuum_fit_options));
+  if ((st = vx__struct_size_check(fn, "vx_continuum_fit_options", opts->struct_size,
+                                   sizeof(vx_continuum_fit_options), 0)) != VX_OK)
+    return st;
   *o = *opts;
   if (o->max_iterations < 1) return vx__fail(VX_ERR_INVALID_ARG, "%s: max_iterations must be >= 1", fn);
   if (!isfinite(o->xtol) || !(o->xtol > 0.0) || !isfinite(o->gtol) || o->gtol < 0.0 ||

@@ -60,11 +60,9 @@ void vx_continuum_integrate_options_init(vx_continuum_integrate_options *opts)
 
 vx_status vx__continuum_check_integrate_options(const vx_continuum_integrate_options *o, const char *fn)
 {
-  if (o->struct_size < sizeof(vx_continuum_integrate_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_continuum_integrate_options.struct_size is %zu, expected %zu: call "
-                    "vx_continuum_integrate_options_init()",
-                    fn, o->struct_size, sizeof(vx_continuum_integrate_options));
+  vx_status st = vx__struct_size_check(fn, "vx_continuum_integrate_options", o->struct_size,
+                                       sizeof(vx_continuum_integrate_options), 0);
+  if (st != VX_OK) return st;
   /* GSL's control and driver constructors call the error handler on
    * negative tolerances and a zero initial step: reject them here. */
   if (!isfinite(o->abs_tolerance) || !isfinite(o->rel_tolerance) || o->abs_tolerance < 0.0 ||

@@ -467,11 +467,9 @@ void vx_continuum_reduced_init(vx_continuum_reduced *reduced)
 vx_status vx__continuum_check_reduced(const vx_continuum_reduced *r, const char *fn)
 {
   if (!r) return vx__fail(VX_ERR_INVALID_ARG, "%s: reduced is NULL", fn);
-  if (r->struct_size < sizeof(vx_continuum_reduced))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "%s: vx_continuum_reduced.struct_size is %zu, expected %zu: call "
-                    "vx_continuum_reduced_init()",
-                    fn, r->struct_size, sizeof(vx_continuum_reduced));
+  vx_status st = vx__struct_size_check(fn, "vx_continuum_reduced", r->struct_size,
+                                       sizeof(vx_continuum_reduced), 0);
+  if (st != VX_OK) return st;
   if (!isfinite(r->beta1) || !isfinite(r->beta2) || !isfinite(r->beta3) || !isfinite(r->beta4) ||
       !isfinite(r->lambda0))
     return vx__fail(VX_ERR_INVALID_ARG,

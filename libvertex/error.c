@@ -41,3 +41,11 @@ vx_status vx__fail(vx_status status, const char *fmt, ...)
 }
 
 const char *vx_version(void) { return VX_VERSION_STRING; }
+
+vx_status vx__struct_size_check(const char *fn, const char *type, size_t size, size_t expected,
+                                int exact)
+{
+  if (exact ? size == expected : size >= expected) return VX_OK;
+  return vx__fail(VX_ERR_INVALID_ARG, "%s%s%s.struct_size is %zu, expected %zu: call %s_init()",
+                  fn ? fn : "", fn ? ": " : "", type, size, expected, type);
+}

@@ -21,6 +21,13 @@
 /* Set the thread-local message and return status (never VX_OK). */
 vx_status vx__fail(vx_status status, const char *fmt, ...) VX_PRINTF(2, 3);
 
+/* The struct_size test of an options, data or model struct of type `type`
+ * (its name, e.g. "vx_topology_options"): VX_OK if size covers expected
+ * (equals it, with exact), else VX_ERR_INVALID_ARG with "[fn: ]TYPE.
+ * struct_size is N, expected M: call TYPE_init()". fn may be NULL. */
+vx_status vx__struct_size_check(const char *fn, const char *type, size_t size, size_t expected,
+                                int exact);
+
 /* Allocation wrappers: every allocation of the library goes through these,
  * so that the fault-injection build can fail allocation number k. */
 void *vx__malloc(size_t size);

@@ -26,10 +26,9 @@ void vx_mechanics_init(vx_mechanics *mech)
 
 vx_status vx__mechanics_validate(const vx_mechanics *m)
 {
-  if (m->struct_size < sizeof(vx_mechanics))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_mechanics.struct_size is %zu, expected %zu: call vx_mechanics_init()",
-                    m->struct_size, sizeof(vx_mechanics));
+  vx_status st = vx__struct_size_check(NULL, "vx_mechanics", m->struct_size,
+                                       sizeof(vx_mechanics), 0);
+  if (st != VX_OK) return st;
   if (!(m->K >= 0) || !isfinite(m->K))
     return vx__fail(VX_ERR_INVALID_ARG, "mechanics K = %g must be finite and >= 0", m->K);
   if (!(m->A0 > 0) || !isfinite(m->A0))

@@ -129,11 +129,9 @@ static vx_status vx__poly_args(vx__poly *p, const vx_tensor *box, const vx_mecha
       return vx__fail(VX_ERR_INVALID_ARG, "cell %zu has %zu vertices (at least 3)", c, n);
   }
   if ((st = vx__mechanics_validate(m)) != VX_OK) return st;
-  if (o->struct_size != sizeof(vx_polygon_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_polygon_options.struct_size is %zu, expected %zu: call "
-                    "vx_polygon_options_init()",
-                    o->struct_size, sizeof(vx_polygon_options));
+  if ((st = vx__struct_size_check(NULL, "vx_polygon_options", o->struct_size,
+                                   sizeof(vx_polygon_options), 1)) != VX_OK)
+    return st;
   if (!(o->merge_tolerance >= 0) || !(o->merge_tolerance <= VX_POLY_MAX_MERGE))
     return vx__fail(VX_ERR_INVALID_ARG, "merge_tolerance = %g must be in [0, %g]",
                     o->merge_tolerance, VX_POLY_MAX_MERGE);

@@ -40,11 +40,9 @@ void vx_topology_options_init(vx_topology_options *opts)
 
 vx_status vx__topology_options_validate(const vx_topology_options *o)
 {
-  if (o->struct_size < sizeof(vx_topology_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_topology_options.struct_size is %zu, expected %zu: call "
-                    "vx_topology_options_init()",
-                    o->struct_size, sizeof(vx_topology_options));
+  vx_status st = vx__struct_size_check(NULL, "vx_topology_options", o->struct_size,
+                                       sizeof(vx_topology_options), 0);
+  if (st != VX_OK) return st;
   if (!isfinite(o->l_t1) || !(o->l_t1 >= 0))
     return vx__fail(VX_ERR_INVALID_ARG, "topology l_t1 = %g must be finite and >= 0", o->l_t1);
   if (!isfinite(o->l_new) || !(o->l_new > o->l_t1) || !(o->l_new > 0))

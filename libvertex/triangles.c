@@ -27,11 +27,9 @@ void vx_analyser_options_init(vx_analyser_options *o)
 
 static vx_status vx__options_validate(const vx_analyser_options *o)
 {
-  if (o->struct_size < sizeof(vx_analyser_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_analyser_options.struct_size is %zu, expected %zu: call "
-                    "vx_analyser_options_init()",
-                    o->struct_size, sizeof(vx_analyser_options));
+  vx_status st = vx__struct_size_check(NULL, "vx_analyser_options", o->struct_size,
+                                       sizeof(vx_analyser_options), 0);
+  if (st != VX_OK) return st;
   if (o->integration != VX_INTEGRATION_GAUSS && o->integration != VX_INTEGRATION_FIRST_ORDER)
     return vx__fail(VX_ERR_INVALID_ARG, "unknown integration scheme %d", (int)o->integration);
   if (o->gauss_points < 1 || o->gauss_points > VX_TRI_MAX_GAUSS_POINTS)

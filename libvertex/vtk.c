@@ -367,17 +367,16 @@ vx_status vx_vtk_series_create(vx_vtk_series **out, const char *prefix,
   vx_vtk_series_options o;
   size_t len;
   const char *slash;
+  vx_status st;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_create: out is NULL");
   *out = NULL;
   if (!prefix || !prefix[0])
     return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_create: prefix is NULL or empty");
   if (opts) o = *opts;
   else vx_vtk_series_options_init(&o);
-  if (o.struct_size != sizeof o)
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_vtk_series_options.struct_size is %zu, expected %zu: call "
-                    "vx_vtk_series_options_init()",
-                    o.struct_size, sizeof o);
+  if ((st = vx__struct_size_check(NULL, "vx_vtk_series_options", o.struct_size, sizeof o, 1)) !=
+      VX_OK)
+    return st;
   if (o.interval < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_options.interval = %ld must be >= 1",
                     o.interval);
