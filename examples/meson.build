@@ -34,6 +34,7 @@ fig_programs = {
   'fig7': ['fig7.c'],
   'fig9': ['fig9.c'],
   'speed': ['speed.c', 'speed_relax.c', 'speed_protocol.c', 'speed_scaling.c'],
+  'speed_noise': ['speed_noise.c'],
 }
 fig_built = []
 foreach name, srcs : fig_programs

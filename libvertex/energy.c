@@ -54,60 +54,127 @@ double vx__energy(const vx_network *net)
   return W;
 }
 
+/* The gradient of one cell's area and perimeter terms with respect to its
+ * vertices, in edge order (gc: 2 n values); returns the cell's energy. */
+static double vx__cell_gradient(const vx_network *net, size_t c, double *gc)
+{
+  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+  double A, L, cA, cL, lp[2], lk[2], ep[2], lpn, W;
+  vx__cell_area_perimeter(net, c, &A, &L);
+  W = 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * net->cGamma[c] * L * L;
+  cA = net->cK[c] * (A - net->cA0[c]);
+  cL = net->cGamma[c] * L;
+  /* dA/dr_k = (1/2) ((l_{k-1} + l_k)_y, -(l_{k-1} + l_k)_x);
+   * dL/dr_k = e_{k-1} - e_k */
+  vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
+  lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
+  ep[0] = lp[0] / lpn;
+  ep[1] = lp[1] / lpn;
+  for (k = 0; k < n; k++) {
+    double ln, ek[2];
+    vx__edge_vector(net, net->cell_edge[s + k], lk);
+    ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+    ek[0] = lk[0] / ln;
+    ek[1] = lk[1] / ln;
+    gc[2 * k] = cA * 0.5 * (lp[1] + lk[1]) + cL * (ep[0] - ek[0]);
+    gc[2 * k + 1] = -cA * 0.5 * (lp[0] + lk[0]) + cL * (ep[1] - ek[1]);
+    lp[0] = lk[0];
+    lp[1] = lk[1];
+    ep[0] = ek[0];
+    ep[1] = ek[1];
+  }
+  return W;
+}
+
+/* The force dW/dl of bond b (paper Eqs. 1, 7: line tension and active
+ * stress); its energy returned. */
+static double vx__bond_force(const vx_network *net, size_t b, double pc, double ps, double f[2])
+{
+  double l[2], len, W, Sa = net->mech.Sigma_a;
+  vx__bond_vector(net, (int)b, l);
+  len = sqrt(l[0] * l[0] + l[1] * l[1]);
+  W = net->tension[b] * len;
+  f[0] = net->tension[b] * l[0] / len;
+  f[1] = net->tension[b] * l[1] / len;
+  if (Sa != 0) {
+    W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
+    f[0] -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
+    f[1] -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
+  }
+  return W;
+}
+
 double vx__energy_gradient(const vx_network *net, double *g)
 {
-  double W = 0, pc, ps, Sa = net->mech.Sigma_a;
+  double W = 0, pc, ps, gc[2 * VX_EVENT_RING_MAX + 2];
   size_t c, b;
   vx__active_nematic(net, &pc, &ps);
   memset(g, 0, 2 * net->nv * sizeof(double));
   for (c = 0; c < net->nc; c++) {
     size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-    double A, L, cA, cL, lp[2], lk[2], ep[2], lpn;
-    vx__cell_area_perimeter(net, c, &A, &L);
-    W += 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
-         0.5 * net->cGamma[c] * L * L;
-    cA = net->cK[c] * (A - net->cA0[c]);
-    cL = net->cGamma[c] * L;
-    /* dA/dr_k = (1/2) ((l_{k-1} + l_k)_y, -(l_{k-1} + l_k)_x);
-     * dL/dr_k = e_{k-1} - e_k */
-    vx__edge_vector(net, net->cell_edge[s + n - 1], lp);
-    lpn = sqrt(lp[0] * lp[0] + lp[1] * lp[1]);
-    ep[0] = lp[0] / lpn;
-    ep[1] = lp[1] / lpn;
-    for (k = 0; k < n; k++) {
-      int e = net->cell_edge[s + k], v = vx__edge_from(net, e);
-      double ln, ek[2];
-      vx__edge_vector(net, e, lk);
-      ln = sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
-      ek[0] = lk[0] / ln;
-      ek[1] = lk[1] / ln;
-      g[2 * v] += cA * 0.5 * (lp[1] + lk[1]) + cL * (ep[0] - ek[0]);
-      g[2 * v + 1] += -cA * 0.5 * (lp[0] + lk[0]) + cL * (ep[1] - ek[1]);
-      lp[0] = lk[0];
-      lp[1] = lk[1];
-      ep[0] = ek[0];
-      ep[1] = ek[1];
+    double *q = n <= VX_EVENT_RING_MAX + 1 ? gc : vx__malloc_array(2 * n, sizeof(double));
+    if (!q) { /* a cell with more sides than any split makes: the slow path */
+      W = NAN;
+      continue;
     }
+    W += vx__cell_gradient(net, c, q);
+    for (k = 0; k < n; k++) {
+      int v = vx__edge_from(net, net->cell_edge[s + k]);
+      g[2 * v] += q[2 * k];
+      g[2 * v + 1] += q[2 * k + 1];
+    }
+    if (q != gc) vx__free(q);
   }
   for (b = 0; b < net->nb; b++) {
     int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
-    double l[2], len, fx, fy;
-    vx__bond_vector(net, (int)b, l);
-    len = sqrt(l[0] * l[0] + l[1] * l[1]);
-    W += net->tension[b] * len;
-    fx = net->tension[b] * l[0] / len;
-    fy = net->tension[b] * l[1] / len;
-    if (Sa != 0) {
-      W -= Sa * (pc * (l[0] * l[0] - l[1] * l[1]) + 2.0 * ps * l[0] * l[1]);
-      fx -= 2.0 * Sa * (pc * l[0] + ps * l[1]);
-      fy -= 2.0 * Sa * (ps * l[0] - pc * l[1]);
-    }
-    g[2 * n] += fx;
-    g[2 * n + 1] += fy;
-    g[2 * m] -= fx;
-    g[2 * m + 1] -= fy;
+    double f[2];
+    W += vx__bond_force(net, b, pc, ps, f);
+    g[2 * n] += f[0];
+    g[2 * n + 1] += f[1];
+    g[2 * m] -= f[0];
+    g[2 * m + 1] -= f[1];
   }
   return W;
+}
+
+void vx__vertex_gradient(const vx_network *net, int v, double g[2])
+{
+  double pc, ps, gc[2 * VX_EVENT_RING_MAX + 2];
+  size_t c, b;
+  vx__active_nematic(net, &pc, &ps);
+  g[0] = g[1] = 0;
+  /* the same terms in the same order as vx__energy_gradient: bitwise its
+   * values for this vertex */
+  for (c = 0; c < net->nc; c++) {
+    size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
+    int has = 0;
+    for (k = 0; k < n && !has; k++) has = vx__edge_from(net, net->cell_edge[s + k]) == v;
+    if (!has) continue;
+    if (n > VX_EVENT_RING_MAX + 1) {
+      g[0] = g[1] = NAN; /* more sides than any network here has */
+      return;
+    }
+    vx__cell_gradient(net, c, gc);
+    for (k = 0; k < n; k++)
+      if (vx__edge_from(net, net->cell_edge[s + k]) == v) {
+        g[0] += gc[2 * k];
+        g[1] += gc[2 * k + 1];
+      }
+  }
+  for (b = 0; b < net->nb; b++) {
+    double f[2];
+    int m = net->bond_v[2 * b], n = net->bond_v[2 * b + 1];
+    if (m != v && n != v) continue;
+    vx__bond_force(net, b, pc, ps, f);
+    if (n == v) {
+      g[0] += f[0];
+      g[1] += f[1];
+    }
+    if (m == v) {
+      g[0] -= f[0];
+      g[1] -= f[1];
+    }
+  }
 }
 
 double vx__max_force(size_t nv, const double *g)
@@ -137,11 +204,6 @@ void vx__hessian_pattern_free(vx_hessian_pattern *p)
   memset(p, 0, sizeof *p);
 }
 
-static int vx__cmp_u64(const void *a, const void *b)
-{
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return (x > y) - (x < y);
-}
 
 /* Slot of entry (i, j), i <= j, by binary search in column j. */
 static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
@@ -158,8 +220,8 @@ static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
 
 vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
 {
-  size_t nv = net->nv, npairs = 0, c, k, q, np = 0, nslots = 0;
-  uint64_t *pairs = NULL;
+  size_t nv = net->nv, npairs = 0, c, k, np = 0, nslots = 0;
+  int *pairs = NULL;
   int *verts = NULL, *cnt = NULL;
   vx_status st = VX_OK;
 
@@ -174,7 +236,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     npairs += n * (n + 1) / 2;
     nslots += 4 * n * n;
   }
-  pairs = vx__malloc_array(npairs + nv, sizeof(uint64_t));
+  pairs = vx__malloc_array(npairs + nv, sizeof(int));
   verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
   cnt = vx__calloc(nv + 1, sizeof(int));
   p->colptr = vx__malloc_array(2 * nv + 1, sizeof(int));
@@ -189,23 +251,59 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }
-  /* vertex pairs (u <= w) sharing a cell, keyed w * nv + u; every vertex
-   * gets its diagonal pair */
-  for (k = 0; k < nv; k++) pairs[np++] = (uint64_t)k * nv + k;
-  for (c = 0; c < net->nc; c++) {
-    size_t n = vx__cell_polygon(net, c, verts, NULL), i, j;
-    for (i = 0; i < n; i++)
-      for (j = 0; j < n; j++) {
-        uint64_t u = (uint64_t)verts[i], w = (uint64_t)verts[j];
-        if (u < w) pairs[np++] = w * nv + u;
+  /* for every vertex w the vertices u < w that share a cell with it,
+   * sorted: through the vertex -> cells incidence and a stamp per vertex
+   * (linear in the pattern's size; no global sort) */
+  {
+    size_t ne = net->cell_start[net->nc], *vstart, *fill, w;
+    int *vcell, *seen, *list;
+    vstart = vx__calloc(nv + 1, sizeof(size_t));
+    fill = vx__malloc_array(nv + 1, sizeof(size_t));
+    vcell = vx__malloc_array(ne ? ne : 1, sizeof(int));
+    seen = vx__malloc_array(nv ? nv : 1, sizeof(int));
+    list = pairs; /* npairs + nv >= the number of (u < w) pairs */
+    if (!vstart || !fill || !vcell || !seen) {
+      vx__free(vstart);
+      vx__free(fill);
+      vx__free(vcell);
+      vx__free(seen);
+      st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)",
+                    nv);
+      goto done;
+    }
+    for (c = 0; c < net->nc; c++)
+      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+        vstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
+    for (k = 0; k < nv; k++) vstart[k + 1] += vstart[k];
+    memcpy(fill, vstart, (nv + 1) * sizeof(size_t));
+    for (c = 0; c < net->nc; c++)
+      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+        vcell[fill[vx__edge_from(net, net->cell_edge[k])]++] = (int)c;
+    for (k = 0; k < nv; k++) seen[k] = -1;
+    /* cnt[w] = 1 + number of u < w; the lists one after the other */
+    for (w = 0, np = 0; w < nv; w++) {
+      size_t first = np, a, b, e;
+      for (a = vstart[w]; a < vstart[w + 1]; a++) {
+        size_t cc = (size_t)vcell[a];
+        for (e = net->cell_start[cc]; e < net->cell_start[cc + 1]; e++) {
+          int u = vx__edge_from(net, net->cell_edge[e]);
+          if ((size_t)u >= w || seen[u] == (int)w) continue;
+          seen[u] = (int)w;
+          list[np++] = u;
+        }
       }
+      for (a = first + 1; a < np; a++) { /* insertion sort: ~10 entries */
+        int x = list[a];
+        for (b = a; b > first && list[b - 1] > x; b--) list[b] = list[b - 1];
+        list[b] = x;
+      }
+      cnt[w] = (int)(np - first) + 1;
+    }
+    vx__free(vstart);
+    vx__free(fill);
+    vx__free(vcell);
+    vx__free(seen);
   }
-  qsort(pairs, np, sizeof(uint64_t), vx__cmp_u64);
-  for (k = 0, q = 0; k < np; k++)
-    if (q == 0 || pairs[k] != pairs[q - 1]) pairs[q++] = pairs[k];
-  np = q;
-  /* per vertex w: number of distinct u <= w */
-  for (k = 0; k < np; k++) cnt[pairs[k] / nv]++;
   /* column 2w has 2 (cnt - 1) + 1 rows, column 2w+1 has 2 (cnt - 1) + 2 */
   p->colptr[0] = 0;
   for (k = 0; k < nv; k++) {
@@ -219,27 +317,20 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     goto done;
   }
   {
-    size_t w = 0, start = 0;
-    for (k = 0; k <= np; k++) {
-      if (k == np || pairs[k] / nv != w) {
-        /* emit columns of vertex w from pairs[start..k) (sorted by u) */
-        int c0 = p->colptr[2 * w], c1 = p->colptr[2 * w + 1];
-        size_t t;
-        for (t = start; t < k; t++) {
-          int u = (int)(pairs[t] % nv);
-          if ((size_t)u == w) continue;
-          p->rowind[c0++] = 2 * u;
-          p->rowind[c0++] = 2 * u + 1;
-          p->rowind[c1++] = 2 * u;
-          p->rowind[c1++] = 2 * u + 1;
-        }
-        p->rowind[c0++] = (int)(2 * w);
-        p->rowind[c1++] = (int)(2 * w);
-        p->rowind[c1++] = (int)(2 * w + 1);
-        if (k == np) break;
-        w = pairs[k] / nv;
-        start = k;
+    const int *list = pairs;
+    size_t w, t = 0;
+    for (w = 0; w < nv; w++) {
+      int c0 = p->colptr[2 * w], c1 = p->colptr[2 * w + 1], j;
+      for (j = 1; j < cnt[w]; j++, t++) {
+        int u = list[t];
+        p->rowind[c0++] = 2 * u;
+        p->rowind[c0++] = 2 * u + 1;
+        p->rowind[c1++] = 2 * u;
+        p->rowind[c1++] = 2 * u + 1;
       }
+      p->rowind[c0++] = (int)(2 * w);
+      p->rowind[c1++] = (int)(2 * w);
+      p->rowind[c1++] = (int)(2 * w + 1);
     }
   }
   for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);

@@ -38,6 +38,13 @@
 #define VX_NEWTON_LOCAL_RINGS 1
 #define VX_NEWTON_LOCAL_ITER 10
 #define VX_NEWTON_LOCAL_PASSES 3
+/* Patches between global force balances are relaxed to this max force (or
+ * the solver's tolerance if larger) [K A0^{3/2}]: they only have to place
+ * short bonds well against l_T1 (a force f moves a vertex by ~f / k, here
+ * ~1e-5 against l_T1 = 1e-2); the next global balance converges fully. */
+#define VX_PATCH_TOL 1e-5
+/* a predictor step that inverts a cell is halved at most this often */
+#define VX_NEWTON_PREDICT_HALVINGS 6
 #define VX_NEWTON_LOCAL_TOTAL 12
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
@@ -497,8 +504,72 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
       if (ns < VX_NEWTON_LOCAL_SEEDS) ns++;
     }
   }
-  return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
-                         fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, moved);
+  {
+    long sb;
+    /* (the caller checks for a stop at a short bond) */
+    return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
+                           fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, 0, &sb, moved);
+  }
+}
+
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
+{
+  size_t n = 2 * net->nv, nv = net->nv, i;
+  double *g = s->g, *p = s->p, *x = net->pos, *x0 = s->x0, alpha, lmean, pmax = 0;
+  int k, rebuild = 0, positive = 0;
+  vx_status st;
+  *moved = 0;
+  if (n == 0 || !s->opt.lagged_factor || !s->pc.valid) return VX_OK;
+  if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
+  /* the slots of the vertices now (no captures: a predictor needs the
+   * lagged factor only approximately) */
+  if ((st = vx__pc_remap(&s->pc, net, vx__topology_hash(net), &rebuild)) != VX_OK) return st;
+  if (rebuild) return VX_OK;
+  vx__energy_gradient(net, g);
+  for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
+  vx__remove_mean(nv, s->gtmp);
+  if ((st = vx__pc_apply(&s->pc, &s->cm, s->gtmp, p)) != VX_OK) return st;
+  vx__remove_mean(nv, p);
+  lmean = vx__mean_bond(net);
+  for (i = 0; i < nv; i++) {
+    double d = sqrt(p[2 * i] * p[2 * i] + p[2 * i + 1] * p[2 * i + 1]);
+    if (d > pmax) pmax = d;
+  }
+  alpha = pmax > VX_NEWTON_STEP_CAP * lmean ? VX_NEWTON_STEP_CAP * lmean / pmax : 1;
+  memcpy(x0, x, n * sizeof(double));
+  for (k = 0; k < VX_NEWTON_PREDICT_HALVINGS; k++, alpha *= 0.5) {
+    for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
+    vx__energy_checked(net, &positive);
+    if (positive) break;
+  }
+  if (!positive) {
+    memcpy(x, x0, n * sizeof(double));
+    return VX_OK;
+  }
+  *moved = 1;
+  return VX_OK;
+}
+
+vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *seeds,
+                                   const size_t *start, size_t ngroups, long *short_bond,
+                                   long *iterations)
+{
+  unsigned long long h = vx__topology_hash(net);
+  size_t k;
+  long it0 = 0;
+  *short_bond = -1;
+  for (k = 0; k < ngroups; k++) {
+    int moved;
+    vx_status st;
+    it0 = s->local.hash == h ? s->local.iterations : 0;
+    st = vx__local_relax(&s->local, net, h, seeds + start[k], start[k + 1] - start[k],
+                         VX_NEWTON_LOCAL_RINGS, fmax(s->opt.force_tolerance, VX_PATCH_TOL),
+                         VX_NEWTON_LOCAL_ITER, s->opt.stop_bond_length, short_bond, &moved);
+    if (iterations) *iterations += s->local.iterations - it0;
+    if (st != VX_OK) return st;
+    if (*short_bond >= 0) return VX_OK;
+  }
+  return VX_OK;
 }
 
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
@@ -717,7 +788,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
                       st->short_bond, s->opt.stop_bond_length, it + 1);
     }
     /* Levenberg-Marquardt update of the shift from the model quality
-     * (step 5): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
+     * (step 6): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
     {
       double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
       double act = Wt - W;
