@@ -47,67 +47,32 @@ typedef struct {
   steady_options so;
 } fig5_params;
 
+/* The sizes of each scale: n, the DeltaLambda/Lambda0 and rate lists, the
+ * preparation time and the plateau test (steady.h). */
+static const struct {
+  int n, n_dl, n_rate;
+  double dl[MAX_DL], rate[MAX_RATE], prepare;
+  steady_options so; /* sample_dt, window, tol, t_max, t_avg, n_series, ckpt_every */
+} fig5_scales[3] = {
+    {6, 2, 2, {0.3, 0.5}, {0.02, 0.05}, 2, {0.1, 2, 0.02, 4, 2, 20, 1}},
+    {10, 5, 4, {0.2, 0.25, 0.3, 0.4, 0.5}, {0.005, 0.01, 0.02, 0.05}, 20,
+     {0.2, 20, 0.01, 100, 40, 100, 20}},
+    {30, 6, 7, {0.2, 0.25, 0.3, 0.35, 0.4, 0.5}, {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1},
+     50, {0.2, 50, 0.01, 1e4, 100, 200, 100}},
+};
+
 static void defaults(fig5_params *p, fig_scale s)
 {
-  static const double dl_paper[] = {0.2, 0.25, 0.3, 0.35, 0.4, 0.5};
-  static const double v_paper[] = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1};
-  static const double dl_quick[] = {0.2, 0.25, 0.3, 0.4, 0.5};
-  static const double v_quick[] = {0.005, 0.01, 0.02, 0.05};
-  static const double dl_smoke[] = {0.3, 0.5};
-  static const double v_smoke[] = {0.02, 0.05};
-  const double *dl, *v;
-  int i;
+  int k = s == FIG_SMOKE ? 0 : s == FIG_QUICK ? 1 : 2, i;
   memset(p, 0, sizeof *p);
   p->dt = 0.01;
-  p->so.sample_dt = 0.2;
-  p->so.n_series = 100;
-  switch (s) {
-  case FIG_SMOKE:
-    p->n = 6;
-    p->n_dl = 2;
-    p->n_rate = 2;
-    dl = dl_smoke;
-    v = v_smoke;
-    p->prepare = 2;
-    p->so.sample_dt = 0.1;
-    p->so.window = 2;
-    p->so.tol = 0.02;
-    p->so.t_max = 4;
-    p->so.t_avg = 2;
-    p->so.ckpt_every = 1;
-    p->so.n_series = 20;
-    break;
-  case FIG_QUICK:
-    p->n = 10;
-    p->n_dl = 5;
-    p->n_rate = 4;
-    dl = dl_quick;
-    v = v_quick;
-    p->prepare = 20;
-    p->so.window = 20;
-    p->so.tol = 0.01;
-    p->so.t_max = 100;
-    p->so.t_avg = 40;
-    p->so.ckpt_every = 20;
-    break;
-  case FIG_PAPER:
-  default:
-    p->n = 30;
-    p->n_dl = 6;
-    p->n_rate = 7;
-    dl = dl_paper;
-    v = v_paper;
-    p->prepare = 50;
-    p->so.window = 50;
-    p->so.tol = 0.01;
-    p->so.t_max = 1e4;
-    p->so.t_avg = 100;
-    p->so.ckpt_every = 100;
-    p->so.n_series = 200;
-    break;
-  }
-  for (i = 0; i < p->n_dl; i++) p->dl[i] = dl[i];
-  for (i = 0; i < p->n_rate; i++) p->rate[i] = v[i];
+  p->n = fig5_scales[k].n;
+  p->n_dl = fig5_scales[k].n_dl;
+  p->n_rate = fig5_scales[k].n_rate;
+  p->prepare = fig5_scales[k].prepare;
+  p->so = fig5_scales[k].so;
+  for (i = 0; i < p->n_dl; i++) p->dl[i] = fig5_scales[k].dl[i];
+  for (i = 0; i < p->n_rate; i++) p->rate[i] = fig5_scales[k].rate[i];
 }
 
 /* Table II (App. D convention, like libvertex). NAN if d is not a row. */
@@ -152,7 +117,7 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
   double total = p->prepare + p->so.t_max + p->so.t_avg;
   vx_network *net = NULL;
   vx_protocol *pr = NULL;
-  vx_protocol_options o;
+  int started;
   char who[128];
   (void)a;
   snprintf(who, sizeof who, "fig5 realization %d (DeltaLambda/Lambda0 = %g, V~xy = %g, seed %lu)",
@@ -163,17 +128,9 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
       fprintf(stderr, "%s: vx_network_create_hexagonal: %s\n", who, vx_last_error());
       goto done;
     }
-    vx_protocol_options_init(&o);
-    o.dt = p->dt;
-    o.delta_lambda = 0.5 * LAMBDA0;
-    o.seed = task->seed;
-    if (vx_protocol_create(&pr, net, &o) != VX_OK ||
-        vx_protocol_set_box(pr, VX_BOX_FIXED, 0.0) != VX_OK) {
-      fprintf(stderr, "%s: vx_protocol_create: %s\n", who, vx_last_error());
-      goto done;
-    }
-    if (steady_prepare(pr, task, who, p->prepare, p->dt, total, &p->so)) {
-      rc = 0; /* a failed run, recorded */
+    if ((started = steady_start(&pr, net, task, who, p->dt, 0.5 * LAMBDA0, p->prepare, total,
+                                &p->so)) != 0) {
+      rc = started < 0; /* 1: a failed run, recorded */
       goto done;
     }
   }
@@ -473,19 +430,11 @@ int main(int argc, char **argv)
   fig_tsv_columns(t, "dl[1]", "v0[1/tau]", "realization[1]", "t[tau]", "Qxx[1]", "Qxy[1]",
                   "t_plateau[tau]", NULL);
   for (i = 0; i < npt * R; i++) {
-    const double *row = res + (size_t)i * size;
-    int pt = i / R, b;
-    double bin = (p.so.t_max + p.so.t_avg) / p.so.n_series;
-    for (b = 0; b < p.so.n_series; b++) {
-      if (isnan(row[SS_NFIELD + b])) continue;
-      fprintf(fig_tsv_file(t), "%g\t%g\t%d\t%.4g", p.dl[pt / p.n_rate], p.rate[pt % p.n_rate],
-              i % R, (b + 0.5) * bin);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_NFIELD + p.so.n_series + b], 0);
-      steady_put(fig_tsv_file(t), row[SS_T_PLATEAU], 0);
-      fputc('\n', fig_tsv_file(t));
-    }
-    fprintf(fig_tsv_file(t), "\n");
+    char prefix[96];
+    int pt = i / R;
+    snprintf(prefix, sizeof prefix, "%g\t%g\t%d", p.dl[pt / p.n_rate], p.rate[pt % p.n_rate],
+             i % R);
+    steady_put_series(fig_tsv_file(t), prefix, res + (size_t)i * size, &p.so);
   }
   if (fig_tsv_close(t) != 0) goto fail;
 

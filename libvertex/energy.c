@@ -1,33 +1,17 @@
 /* Work function, analytic gradient and Hessian, virial stress
- * (physics.md sections 2-3; paper Eqs. 1 and 7). */
+ * (docs/physics.md sections 2-3; paper Eqs. 1 and 7). */
 #include "energy.h"
+#include "geometry.h"
 
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Area and perimeter of cell c from its edge vectors (shoelace relative to
- * the first vertex). */
-static void vx__cell_AL(const vx_network *net, size_t c, double *A, double *L)
-{
-  size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
-  double rx = 0, ry = 0, a = 0, p = 0, l[2];
-  for (k = 0; k < n; k++) {
-    vx__edge_vector(net, net->cell_edge[s + k], l);
-    a += rx * l[1] - l[0] * ry;
-    p += sqrt(l[0] * l[0] + l[1] * l[1]);
-    rx += l[0];
-    ry += l[1];
-  }
-  *A = 0.5 * a;
-  *L = p;
-}
-
 double vx__cell_energy(const vx_network *net, size_t c, double *area)
 {
   double A, L;
-  vx__cell_AL(net, c, &A, &L);
+  vx__cell_area_perimeter(net, c, &A, &L);
   if (area) *area = A;
   /* paper Eq. 1: area elasticity and perimeter contractility */
   return 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) +
@@ -76,7 +60,7 @@ static double vx__cell_gradient(const vx_network *net, size_t c, double *gc)
 {
   size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k;
   double A, L, cA, cL, lp[2], lk[2], ep[2], lpn, W;
-  vx__cell_AL(net, c, &A, &L);
+  vx__cell_area_perimeter(net, c, &A, &L);
   W = 0.5 * net->cK[c] * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * net->cGamma[c] * L * L;
   cA = net->cK[c] * (A - net->cA0[c]);
   cL = net->cGamma[c] * L;
@@ -395,7 +379,7 @@ double vx__cell_block(const vx_network *net, size_t c, int gauss_newton, double 
   size_t s = net->cell_start[c], n = net->cell_start[c + 1] - s, k, a, bb, N = 2 * n;
   double A, L, K = net->cK[c], Gm = net->cGamma[c], cA, cL, lp[2], lk[2], ep[2], lpn, W;
   double *dL = dA + N;
-  vx__cell_AL(net, c, &A, &L);
+  vx__cell_area_perimeter(net, c, &A, &L);
   /* paper Eq. 1: area elasticity and perimeter contractility */
   W = 0.5 * K * (A - net->cA0[c]) * (A - net->cA0[c]) + 0.5 * Gm * L * L;
   cA = K * (A - net->cA0[c]);
@@ -556,7 +540,7 @@ double vx__hessian_assemble(const vx_network *net, vx_hessian_pattern *p, double
 
 void vx__stress(const vx_network *net, double s[4])
 {
-  /* Sigma_ij = (1/A_box) dW/dF_ij at F = I for l -> F l (physics.md 3):
+  /* Sigma_ij = (1/A_box) dW/dF_ij at F = I for l -> F l (docs/physics.md section 3):
    * sum_a K_a (A_a - A0_a) A_a delta_ij + sum_b T_b l_i l_j / l
    * - 2 Sigma_a sum_b (P l)_i l_j, with T_b = Lambda_b + Gamma (L_a + L_b). */
   double pc, ps, Sa = net->mech.Sigma_a, iso = 0;
@@ -566,7 +550,7 @@ void vx__stress(const vx_network *net, double s[4])
   for (c = 0; c < net->nc; c++) {
     size_t st = net->cell_start[c], n = net->cell_start[c + 1] - st;
     double A, L;
-    vx__cell_AL(net, c, &A, &L);
+    vx__cell_area_perimeter(net, c, &A, &L);
     iso += net->cK[c] * (A - net->cA0[c]) * A;
     /* perimeter term: Gamma_a L_a sum_{edges of a} l_i l_j / l */
     for (k = 0; k < n; k++) {
@@ -652,7 +636,7 @@ vx_status vx_network_shear_stress(const vx_network *net, vx_nematic *shear)
   if (!net || !shear)
     return vx__fail(VX_ERR_INVALID_ARG, "vx_network_shear_stress: NULL argument");
   vx__stress(net, s);
-  /* physics.md section 3: Sigma~xx = (Sxx - Syy)/2, Sigma~xy symmetric part */
+  /* docs/physics.md section 3: Sigma~xx = (Sxx - Syy)/2, Sigma~xy symmetric part */
   shear->xx = 0.5 * (s[0] - s[3]);
   shear->xy = 0.5 * (s[1] + s[2]);
   return VX_OK;

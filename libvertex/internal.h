@@ -3,6 +3,7 @@
 #define VX_INTERNAL_H
 
 #include <stddef.h>
+#include <string.h>
 #include "vertex/common.h"
 #include "vertex/version.h"
 
@@ -19,6 +20,13 @@
 
 /* Set the thread-local message and return status (never VX_OK). */
 vx_status vx__fail(vx_status status, const char *fmt, ...) VX_PRINTF(2, 3);
+
+/* The struct_size test of an options, data or model struct of type `type`
+ * (its name, e.g. "vx_topology_options"): VX_OK if size covers expected
+ * (equals it, with exact), else VX_ERR_INVALID_ARG with "[fn: ]TYPE.
+ * struct_size is N, expected M: call TYPE_init()". fn may be NULL. */
+vx_status vx__struct_size_check(const char *fn, const char *type, size_t size, size_t expected,
+                                int exact);
 
 /* Allocation wrappers: every allocation of the library goes through these,
  * so that the fault-injection build can fail allocation number k. */
@@ -39,6 +47,22 @@ int vx__reserve(void **p, size_t *cap, size_t n, size_t sz);
  * N is not ..." unless mode is a vx_box_mode (other than VX_BOX_FIXED when
  * allow_fixed is 0). */
 vx_status vx__box_mode_check(vx_box_mode mode, int allow_fixed, const char *fn, const char *what);
+/* The imposed shear rate (va, vb) = (V~xx, V~xy) and w = -omega (the
+ * vorticity's opposite) of box mode `mode` at rate v0, from the mode's
+ * velocity gradient in boxmode.c's table (all 0 for VX_BOX_FIXED or an
+ * unknown mode). */
+void vx__box_mode_rates(vx_box_mode mode, double v0, double *va, double *vb, double *w);
+
+/* The start of every _init of an options, data or result struct whose
+ * first field is `size_t struct_size`: zero the struct and set that field
+ * to size. Returns 0 (and does nothing) for NULL. */
+static inline int vx__struct_init(void *p, size_t size)
+{
+  if (!p) return 0;
+  memset(p, 0, size);
+  memcpy(p, &size, sizeof size);
+  return 1;
+}
 
 /* Wall clock in seconds (monotonic). */
 double vx__now(void);

@@ -808,7 +808,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
                       st->short_bond, s->opt.stop_bond_length, it + 1);
     }
     /* Levenberg-Marquardt update of the shift from the model quality
-     * (step 5): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
+     * (step 6): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
     {
       double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
       double act = Wt - W;

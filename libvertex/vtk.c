@@ -2,6 +2,7 @@
  * with a ParaView collection (.pvd); vertex/vtk.h and docs/polygons-vtk.md
  * describe the layout. Everything is computed before the file system is
  * touched, and every file is written atomically (io.c). */
+#include "geometry.h"
 #include "io_internal.h"
 #include "shape.h"
 #include "vertex/vtk.h"
@@ -187,7 +188,7 @@ static vx_status vx__vtk_prepare(vx__vtk *v)
     v->area[b] = v->perim[b] = v->shape[b] = v->enorm[b] = v->eangle[b] = NAN;
     v->elong[2 * b] = v->elong[2 * b + 1] = NAN;
     v->tension[b] = net->tension[b];
-    v->length[b] = hypot(l[0], l[1]);
+    v->length[b] = vx__bond_length(net, b);
   }
   /* cell polygons: whole, centroid in the box */
   for (c = 0, i = 2 * v->nl; c < nc; c++) {
@@ -353,9 +354,7 @@ struct vx_vtk_series {
 
 void vx_vtk_series_options_init(vx_vtk_series_options *opts)
 {
-  if (!opts) return;
-  memset(opts, 0, sizeof *opts);
-  opts->struct_size = sizeof *opts;
+  if (!vx__struct_init(opts, sizeof *opts)) return;
   opts->interval = 1;
   opts->fields = VX_VTK_ALL;
   opts->write_start = 1;
@@ -368,17 +367,16 @@ vx_status vx_vtk_series_create(vx_vtk_series **out, const char *prefix,
   vx_vtk_series_options o;
   size_t len;
   const char *slash;
+  vx_status st;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_create: out is NULL");
   *out = NULL;
   if (!prefix || !prefix[0])
     return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_create: prefix is NULL or empty");
   if (opts) o = *opts;
   else vx_vtk_series_options_init(&o);
-  if (o.struct_size != sizeof o)
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_vtk_series_options.struct_size is %zu, expected %zu: call "
-                    "vx_vtk_series_options_init()",
-                    o.struct_size, sizeof o);
+  if ((st = vx__struct_size_check(NULL, "vx_vtk_series_options", o.struct_size, sizeof o, 1)) !=
+      VX_OK)
+    return st;
   if (o.interval < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "vx_vtk_series_options.interval = %ld must be >= 1",
                     o.interval);

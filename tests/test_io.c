@@ -7,22 +7,6 @@
 
 #include "testutil.h"
 
-static char *slurp(const char *path, size_t *n)
-{
-  FILE *f = fopen(path, "rb");
-  char *b;
-  long sz;
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  sz = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  b = malloc((size_t)sz + 1);
-  *n = fread(b, 1, (size_t)sz, f);
-  b[*n] = 0;
-  fclose(f);
-  return b;
-}
-
 static vx_network *sample(void)
 {
   vx_network *net;
@@ -66,13 +50,23 @@ static void expect_format(const char *buf, const char *what)
             vx_status_string(st), vx_last_error());
 }
 
-int main(void)
+/* The sample network written to io_sample.vxn and that file's text (the
+ * caller frees both; net may be NULL). */
+static char *sample_file(vx_network **net_out, size_t *n)
+{
+  vx_network *net = sample();
+  char *buf;
+  VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "write");
+  buf = vxt_slurp("io_sample.vxn", n);
+  if (net_out) *net_out = net;
+  else vx_network_destroy(net);
+  return buf;
+}
+
+static void test_roundtrip(void)
 {
   vx_network *net = sample(), *back;
-  size_t n, i, accepted = 0, rejected = 0;
-  char *buf;
-  vx_status st;
-
+  size_t i;
   VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "write");
   VXT_STATUS(vx_network_read(&back, "io_sample.vxn"), VX_OK, "read back");
   {
@@ -95,7 +89,16 @@ int main(void)
   }
   vx_network_destroy(back);
 
-  buf = slurp("io_sample.vxn", &n);
+  remove("io_sample.vxn");
+  vx_network_destroy(net);
+}
+
+static void test_truncations(void)
+{
+  vx_network *back;
+  size_t n, i, accepted = 0, rejected = 0;
+  char *buf = sample_file(NULL, &n);
+  vx_status st;
   /* every truncation is rejected with VX_ERR_FORMAT (never a crash),
    * except the one that only drops the final newline after "end" */
   for (i = 0; i < n; i++) {
@@ -110,6 +113,16 @@ int main(void)
             "all %zu truncations before the final newline rejected as VX_ERR_FORMAT (%zu "
             "rejected, %zu wrongly accepted)",
             n - 1, rejected, accepted);
+  free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_corruptions(void)
+{
+  vx_network *back;
+  size_t n, i;
+  char *buf = sample_file(NULL, &n);
+  vx_status st;
   /* single-byte corruption at every position: no crash, never a wrong
    * status; a corruption that keeps the file valid (e.g. a digit in a
    * comment) may be accepted */
@@ -132,6 +145,15 @@ int main(void)
                         "accepted ones valid (%zu bad)", n, bad);
     free(c);
   }
+  free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_targeted(void)
+{
+  vx_network *back;
+  size_t n;
+  char *buf = sample_file(NULL, &n);
   /* targeted corruptions */
   {
     char *e;
@@ -139,27 +161,23 @@ int main(void)
     back = NULL;
     VXT_STATUS(vx_network_read_buffer(&back, e, strlen(e)), VX_ERR_VERSION, "future version");
     free(e);
-    e = edit(buf, "vertices 24", "vertices 99999999");
-    expect_format(e, "vertex count larger than the file");
-    free(e);
-    e = edit(buf, "bonds 36", "bonds 35");
-    expect_format(e, "bond count one short");
-    free(e);
-    e = edit(buf, "cells 12", "cells 11");
-    expect_format(e, "cell count one short");
-    free(e);
-    e = edit(buf, "mechanics 0x1p+0", "mechanics nan");
-    expect_format(e, "NaN parameter");
-    free(e);
-    e = edit(buf, "mechanics 0x1p+0", "mechanics -0x1p+0");
-    expect_format(e, "negative K");
-    free(e);
-    e = edit(buf, "\nbonds 36\n0 ", "\nbonds 36\n77 ");
-    expect_format(e, "vertex index out of range");
-    free(e);
-    e = edit(buf, "\nend", "\nen");
-    expect_format(e, "missing end");
-    free(e);
+    static const struct {
+      const char *from, *to, *what;
+    } bad[] = {
+        {"vertices 24", "vertices 99999999", "vertex count larger than the file"},
+        {"bonds 36", "bonds 35", "bond count one short"},
+        {"cells 12", "cells 11", "cell count one short"},
+        {"mechanics 0x1p+0", "mechanics nan", "NaN parameter"},
+        {"mechanics 0x1p+0", "mechanics -0x1p+0", "negative K"},
+        {"\nbonds 36\n0 ", "\nbonds 36\n77 ", "vertex index out of range"},
+        {"\nend", "\nen", "missing end"},
+    };
+    size_t k;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+      e = edit(buf, bad[k].from, bad[k].to);
+      expect_format(e, bad[k].what);
+      free(e);
+    }
     expect_format("", "empty input");
     expect_format("libvertex-network", "no version");
     expect_format("hello world", "not a network file");
@@ -227,6 +245,14 @@ int main(void)
     }
   }
   free(buf);
+  remove("io_sample.vxn");
+}
+
+static void test_io_errors(void)
+{
+  vx_network *net, *back;
+  size_t n;
+  free(sample_file(&net, &n));
   /* I/O errors */
   back = (vx_network *)1;
   VXT_STATUS(vx_network_read(&back, "/nonexistent/dir/x.vxn"), VX_ERR_IO, "missing file");
@@ -238,11 +264,11 @@ int main(void)
    * file behind (the write goes to a temporary file renamed at the end) */
   {
     size_t n2;
-    char *before = slurp("io_sample.vxn", &n), *after;
+    char *before = vxt_slurp("io_sample.vxn", &n), *after;
     FILE *f;
     VXT_STATUS(vx_network_write(net, "io_sample.vxn/inside"), VX_ERR_IO,
                "write below a regular file fails");
-    after = slurp("io_sample.vxn", &n2);
+    after = vxt_slurp("io_sample.vxn", &n2);
     VXT_CHECK(after && n == n2 && memcmp(before, after, n) == 0, "previous file intact");
     VXT_STATUS(vx_network_write(net, "io_sample.vxn"), VX_OK, "rewrite in place");
     f = popen("ls io_sample.vxn.tmp.* 2>/dev/null | wc -l", "r");
@@ -257,5 +283,14 @@ int main(void)
   }
   remove("io_sample.vxn");
   vx_network_destroy(net);
-  return vxt_finish("io");
+}
+
+static const vxt_case cases[] = {
+    VXT_CASE(test_roundtrip), VXT_CASE(test_truncations), VXT_CASE(test_corruptions),
+    VXT_CASE(test_targeted),  VXT_CASE(test_io_errors),
+};
+
+int main(int argc, char **argv)
+{
+  return vxt_main(argc, argv, "io", cases, VXT_NCASES(cases));
 }

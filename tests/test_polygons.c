@@ -690,7 +690,7 @@ static void test_shape(void)
               "hexagon centroid = mean of its vertices");
   }
   /* affine pure shear by eps: every subcellular triangle (equilateral) gets
-   * q~ = (eps, 0), so every cell does (triangles.md 3.3) */
+   * q~ = (eps, 0), so every cell does (docs/triangles.md section 3.3) */
   F.xx = exp(eps);
   F.yy = exp(-eps);
   vx_network_deform(h, &F);
@@ -774,12 +774,15 @@ static void test_observables(void)
   vx_network_destroy(net);
 }
 
-int main(void)
+static const vxt_case cases[] = {
+    VXT_CASE(test_rebuild),
+    VXT_CASE(test_matching),
+    VXT_CASE(test_bad_input),
+    VXT_CASE(test_shape),
+    VXT_CASE(test_observables),
+};
+
+int main(int argc, char **argv)
 {
-  test_rebuild();
-  test_matching();
-  test_bad_input();
-  test_shape();
-  test_observables();
-  return vxt_finish("polygons");
+  return vxt_main(argc, argv, "polygons", cases, VXT_NCASES(cases));
 }

@@ -6,8 +6,9 @@ triangulation) and Sigma~_xx, and its prediction at 0.2. Paper: mu_s = 0.47,
 k1 = 0.40; the prediction at 0.2 overestimates Q.
 
 usage: fig4_linear_fit.py [--scale smoke|quick|paper] [--threads T] [--out DIR]
-Writes DIR/py_fig4.png. Scales as examples/pureshear.c (quick: 12 runs per
-rate of 6 x 24 cells, 30 tau preparation, 6 tau shear, 6 tau relaxation).
+Writes DIR/py_fig4.png. Scales as examples/support/pureshear.c (quick: 12
+runs per rate of 6 x 24 cells, 30 tau preparation, 6 tau shear, 6 tau
+relaxation).
 The runs use Python threads: the protocol steps release the GIL.
 """
 import argparse
