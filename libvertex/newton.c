@@ -521,13 +521,16 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
 vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
-  double *g = s->g, *p = s->p, *x = net->pos, *x0 = s->x0, alpha, lmean, pmax = 0, sd = 0;
+  double *g, *p, *x = net->pos, *x0, alpha, lmean, pmax = 0, sigma = 0;
   int k, rebuild = 0, positive = 0, pd;
   vx_relax_stats rs;
   vx_status st;
   *moved = 0;
-  if (n == 0 || !s->opt.lagged_factor || !s->pc.valid) return VX_OK;
+  if (n == 0 || !s->opt.lagged_factor) return VX_OK;
   if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
+  g = s->g; /* (the work vectors exist from here) */
+  p = s->p;
+  x0 = s->x0;
   /* One inexact Newton step on the current Hessian, preconditioned by the
    * lagged factor with its rows brought up to date as in a global
    * iteration. (One application of the lagged factor alone, the Hessian
@@ -537,17 +540,26 @@ vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
   if ((st = vx__newton_start(s)) != VX_OK) return st;
   if ((st = vx__newton_prepare(s, net, &rs)) != VX_OK) return st;
   vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
-  if ((st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild)) != VX_OK)
+  for (i = 0; i < n; i++) sigma += ((const double *)s->A->x)[s->pat.diag_slot[i]];
+  sigma = VX_NEWTON_SIGMA_MIN * (sigma != 0 ? fabs(sigma) / (double)n : 1); /* the floor shift */
+  if (s->pc.valid &&
+      (st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild)) != VX_OK)
     return st;
-  if (rebuild || !s->pc.valid) return VX_OK; /* the next global balance refactors */
-  for (i = 0; i < n; i++) sd += ((const double *)s->A->x)[s->pat.diag_slot[i]];
-  sd = fabs(sd) / (double)n;
+  if (!s->pc.valid || rebuild) {
+    /* the lagged factor cannot represent this network any more (too many
+     * new vertices or captured rows): factor it now, as the next global
+     * iteration would (it becomes the lagged factor). Skipping the
+     * predictor instead left a third of the steps at K = 50 without one. */
+    pd = vx__newton_factor(s, net, sigma, &rs, &st);
+    if (pd < 0) return st;
+    if (pd == 0) return VX_OK; /* not positive definite: the patches and the next global balance */
+  }
   for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
   vx__remove_mean(nv, s->gtmp);
   /* (an iteration limit or negative curvature leaves the conjugate
    * gradients' last iterate, still a descent direction) */
-  pd = vx__newton_pcg(s, nv, s->gtmp, p, VX_NEWTON_SIGMA_MIN * (sd > 0 ? sd : 1),
-                      VX_NEWTON_PREDICT_ETA, VX_NEWTON_PREDICT_PCG, &rs, &st);
+  pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma, VX_NEWTON_PREDICT_ETA, VX_NEWTON_PREDICT_PCG,
+                      &rs, &st);
   if (pd < 0) return st;
   vx__remove_mean(nv, p);
   lmean = vx__mean_bond(net);
