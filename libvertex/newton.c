@@ -518,12 +518,11 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
   }
 }
 
-vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax_stats *rs)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
   double *g, *p, *x = net->pos, *x0, alpha, lmean, pmax = 0, sigma = 0;
   int k, rebuild = 0, positive = 0, pd;
-  vx_relax_stats rs;
   vx_status st;
   *moved = 0;
   if (n == 0 || !s->opt.lagged_factor) return VX_OK;
@@ -536,21 +535,27 @@ vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
    * iteration. (One application of the lagged factor alone, the Hessian
    * of the last factorization, left ~1/4 of a step's displacement behind
    * and raised the T1 rate by 8% at K = 20: docs/performance.md.) */
-  memset(&rs, 0, sizeof rs);
   if ((st = vx__newton_start(s)) != VX_OK) return st;
-  if ((st = vx__newton_prepare(s, net, &rs)) != VX_OK) return st;
-  vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
+  if ((st = vx__newton_prepare(s, net, rs)) != VX_OK) return st;
+  {
+    double t0 = vx__now();
+    vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
+    rs->seconds_assembly += vx__now() - t0;
+  }
   for (i = 0; i < n; i++) sigma += ((const double *)s->A->x)[s->pat.diag_slot[i]];
   sigma = VX_NEWTON_SIGMA_MIN * (sigma != 0 ? fabs(sigma) / (double)n : 1); /* the floor shift */
-  if (s->pc.valid &&
-      (st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild)) != VX_OK)
-    return st;
+  if (s->pc.valid) {
+    double t0 = vx__now();
+    st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
+    rs->seconds_analysis += vx__now() - t0;
+    if (st != VX_OK) return st;
+  }
   if (!s->pc.valid || rebuild) {
     /* the lagged factor cannot represent this network any more (too many
      * new vertices or captured rows): factor it now, as the next global
      * iteration would (it becomes the lagged factor). Skipping the
      * predictor instead left a third of the steps at K = 50 without one. */
-    pd = vx__newton_factor(s, net, sigma, &rs, &st);
+    pd = vx__newton_factor(s, net, sigma, rs, &st);
     if (pd < 0) return st;
     if (pd == 0) return VX_OK; /* not positive definite: the patches and the next global balance */
   }
@@ -559,7 +564,7 @@ vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved)
   /* (an iteration limit or negative curvature leaves the conjugate
    * gradients' last iterate, still a descent direction) */
   pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma, VX_NEWTON_PREDICT_ETA, VX_NEWTON_PREDICT_PCG,
-                      &rs, &st);
+                      rs, &st);
   if (pd < 0) return st;
   vx__remove_mean(nv, p);
   lmean = vx__mean_bond(net);

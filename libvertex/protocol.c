@@ -657,8 +657,9 @@ static vx_status vx__local_relax_patches(vx_protocol *p)
     p->last_stats.struct_size = sizeof p->last_stats;
     p->last_stats.short_bond = sb;
     p->last_stats.iterations = (int)(p->local_iterations - it0);
+    p->last_stats.seconds = vx__now() - t0;
   }
-  p->t_solver += vx__now() - t0;
+  p->t_solver += p->last_stats.seconds;
   return st;
 }
 
@@ -669,14 +670,29 @@ static vx_status vx__local_substep(vx_protocol *p)
 {
   vx_status st;
   int round, moved;
+  vx_relax_stats pred;
+  memset(&pred, 0, sizeof pred);
   {
     /* the far field: one inexact Newton step (vx__solver_predict) */
     double t0 = vx__now();
-    st = vx__solver_predict(p->solver, p->net, &moved);
-    p->t_solver += vx__now() - t0;
+    st = vx__solver_predict(p->solver, p->net, &moved, &pred);
+    pred.seconds = vx__now() - t0;
+    p->t_solver += pred.seconds;
     if (st != VX_OK) return st;
   }
   if ((st = vx__local_relax_patches(p)) != VX_OK) return st;
+  {
+    /* the first RELAXED of the sub-step reports the predictor's work too */
+    vx_relax_stats *ls = &p->last_stats;
+    ls->seconds += pred.seconds;
+    ls->factorizations += pred.factorizations;
+    ls->analyses += pred.analyses;
+    ls->pcg_iterations += pred.pcg_iterations;
+    ls->seconds_assembly += pred.seconds_assembly;
+    ls->seconds_analysis += pred.seconds_analysis;
+    ls->seconds_factorize += pred.seconds_factorize;
+    ls->seconds_solve += pred.seconds_solve;
+  }
   if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
   if (!p->opt.topology) return VX_OK;
   for (round = 0; round < p->opt.max_topology_rounds; round++) {

@@ -18,11 +18,14 @@ vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *see
                                    const size_t *start, size_t ngroups, long *short_bond,
                                    long *iterations);
 
-/* One linear step of the whole network with the solver's lagged factor:
- * R <- R - M^-1 g (M the preconditioner, g the gradient), capped and
- * halved until no cell inverts; nothing when there is no factor. For the
- * steps between global force balances: the far field follows the tension
- * changes to first order. *moved = 1 if the positions changed. */
-vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved);
+/* One inexact Newton step of the whole network (conjugate gradients on
+ * the current Hessian, preconditioned by the lagged factor, factoring it
+ * anew when it cannot represent the network), capped and halved until no
+ * cell inverts; nothing when lagged factors are off or the Hessian is not
+ * positive definite. For the steps between global force balances: the far
+ * field follows the tension, box and topology changes. *moved = 1 if the
+ * positions changed; the work (factorizations, analyses, CG iterations,
+ * seconds) is added to *stats. */
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax_stats *stats);
 
 #endif
