@@ -182,6 +182,11 @@ static void scenario(run_result *r, const char *dir)
   o.seed = 11;
   o.dt = 0.02;
   o.delta_lambda = 0.1;
+  /* every third step balances globally: the steps between take the
+   * predictor (factoring when the lagged factor cannot represent the
+   * network) and the patch relaxations; the loaded protocol's step is one
+   * of them (the predictor on an imported factor) */
+  o.global_interval = 3;
   st = CALL(&c, vx_protocol_create(&p, net, &o));
   RETRY(&c, st, vx_protocol_create(&p, net, &o));
   if (st != VX_OK) goto out;
