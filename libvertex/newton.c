@@ -184,13 +184,16 @@ static int vx__newton_factor(vx_solver *s, const vx_network *net, double tau,
                              vx_relax_stats *st, vx_status *err)
 {
   double beta[2] = {tau, 0}, t0;
-  int ok;
+  int ok, lock;
   if (!s->L || s->L_hash != s->pat_hash || s->L->n != s->pat.ndof) {
     if ((*err = vx__newton_analyze(s, s->A, st)) != VX_OK) return -1;
   }
   s->pc.valid = 0;
   t0 = vx__now();
+  lock = s->L->is_super; /* (BLAS only in the supernodal path) */
+  if (lock) vx__blas_lock();
   ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
+  if (lock) vx__blas_unlock();
   st->seconds_factorize += vx__now() - t0;
   st->factorizations++;
   s->factor_ok = 0;
@@ -211,9 +214,11 @@ static vx_status vx__newton_solve(vx_solver *s, const double *b, double *x, size
                                   vx_relax_stats *st)
 {
   double t0 = vx__now();
-  int ok;
+  int ok, lock = s->L->is_super;
   memcpy(s->B->x, b, n * sizeof(double));
+  if (lock) vx__blas_lock();
   ok = cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm);
+  if (lock) vx__blas_unlock();
   st->seconds_solve += vx__now() - t0;
   if (!ok || !s->X) return vx__cholmod_status(s, "cholmod_solve2");
   memcpy(x, s->X->x, n * sizeof(double));
@@ -416,9 +421,12 @@ vx_status vx__solver_state_import(vx_solver *s, const vx_network *net, const vx_
   memcpy(A0->x, sv->val, sv->bnnz * sizeof(double));
   r = vx__newton_analyze(s, A0, &st);
   if (r == VX_OK) {
+    int lock = s->L->is_super;
     beta[0] = sv->tau0;
     beta[1] = 0;
+    if (lock) vx__blas_lock();
     ok = cholmod_factorize_p(A0, beta, NULL, 0, s->L, &s->cm);
+    if (lock) vx__blas_unlock();
     if (!ok || s->cm.status < 0)
       r = s->cm.status == CHOLMOD_NOT_POSDEF
               ? vx__fail(VX_ERR_FORMAT, "stored preconditioner matrix is not positive definite")

@@ -4,6 +4,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,37 @@
 /* A singular capacitance matrix (pivot below this times its largest
  * entry) means the captured rows made M nearly singular: refactor. */
 #define VX_PC_PIVOT_TOL 1e-13
+
+/* The library's one process-wide object: a lock around CHOLMOD's numeric
+ * factorizations, whose supernodal path calls level-3 BLAS (dsyrk, dgemm,
+ * dtrsm, dpotrf). Debian 12's serial OpenBLAS (libopenblas0-serial, built
+ * without USE_LOCKING) is not safe for concurrent calls: two threads
+ * calling dsyrk at once got results off by up to 1%, and two protocols on
+ * two threads lost bitwise reproducibility (tests/test_threads.c,
+ * docs/performance.md). The lock orders the factorizations and solves
+ * of different threads and changes no result. (Serializing the
+ * factorizations alone left the test failing: the supernodal solves race
+ * too.) */
+static pthread_mutex_t vx_blas_mutex = PTHREAD_MUTEX_INITIALIZER;
+/* (Simplicial factors, CHOLMOD's choice for small networks, use no BLAS
+ * and are not serialized. Cost: fig7 at smoke scale with 2 threads took
+ * 6.8 s wall instead of 4.3 s; one thread pays an uncontended lock per
+ * factorization or solve.) */
+
+void vx__blas_lock(void) { (void)pthread_mutex_lock(&vx_blas_mutex); }
+
+void vx__blas_unlock(void) { (void)pthread_mutex_unlock(&vx_blas_mutex); }
+
+/* pc->Xd = the solve `sys` (CHOLMOD_L or CHOLMOD_Lt) of pc->Bd with the
+ * base factor, under the lock; 1 on success. */
+static int vx__pc_solve2(vx_precond *pc, cholmod_common *cm, int sys)
+{
+  int ok, lock = pc->L->is_super; /* (simplicial solves call no BLAS) */
+  if (lock) vx__blas_lock();
+  ok = cholmod_solve2(sys, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm);
+  if (lock) vx__blas_unlock();
+  return ok && pc->Xd;
+}
 
 static void vx__pc_free_rows(vx_precond *pc)
 {
@@ -488,9 +520,7 @@ static vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double 
   const int *perm = pc->L->Perm;
   double *b = pc->Bd->x;
   for (k = 0; k < n; k++) b[k] = u[perm ? perm[k] : (int)k];
-  if (!cholmod_solve2(CHOLMOD_L, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
-      !pc->Xd)
-    return vx__pc_cholmod_fail(cm, "forward solve");
+  if (!vx__pc_solve2(pc, cm, CHOLMOD_L)) return vx__pc_cholmod_fail(cm, "forward solve");
   memcpy(x, pc->Xd->x, n * sizeof(double));
   return VX_OK;
 }
@@ -803,9 +833,7 @@ vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, dou
     bs[2 * pc->vslot[v] + 1] = in[2 * v + 1];
   }
   for (k = 0; k < ns; k++) b[k] = bs[perm ? perm[k] : (int)k];
-  if (!cholmod_solve2(CHOLMOD_L, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
-      !pc->Xd)
-    return vx__pc_cholmod_fail(cm, "forward solve");
+  if (!vx__pc_solve2(pc, cm, CHOLMOD_L)) return vx__pc_cholmod_fail(cm, "forward solve");
   memcpy(y, pc->Xd->x, ns * sizeof(double));
   if (pc->r > 0) {
     /* y -= V K^-1 V' y */
@@ -823,9 +851,7 @@ vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, dou
     }
   }
   memcpy(b, y, ns * sizeof(double));
-  if (!cholmod_solve2(CHOLMOD_Lt, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm) ||
-      !pc->Xd)
-    return vx__pc_cholmod_fail(cm, "backward solve");
+  if (!vx__pc_solve2(pc, cm, CHOLMOD_Lt)) return vx__pc_cholmod_fail(cm, "backward solve");
   {
     const double *x = pc->Xd->x;
     for (k = 0; k < ns; k++) bs[perm ? perm[k] : (int)k] = x[k];

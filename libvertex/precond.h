@@ -29,6 +29,11 @@
 #include "energy.h"
 #include "io_internal.h"
 
+/* Serialize a CHOLMOD factorization or solve against those of other
+ * threads: the BLAS beneath may not be thread-safe (precond.c). */
+void vx__blas_lock(void);
+void vx__blas_unlock(void);
+
 /* Rank of the Woodbury correction above which the caller refactors. */
 #define VX_PRECOND_MAX_RANK 96
 /* More slots to capture at once than this, and the caller refactors: 4

@@ -19,6 +19,7 @@
 #define STEPS 40
 
 typedef struct {
+  int n, steps; /* network n x n, protocol steps */
   unsigned long seed;
   char path[512];
   vx_status st;
@@ -41,12 +42,12 @@ static void *run(void *arg)
   o.seed = j->seed;
   o.dt = 0.02;
   o.delta_lambda = 0.1;
-  j->st = vx_network_create_hexagonal(&net, 4, 4, NULL);
+  j->st = vx_network_create_hexagonal(&net, j->n, j->n, NULL);
   if (j->st == VX_OK) j->st = vx_protocol_create(&p, net, &o);
   if (j->st == VX_OK) j->st = vx_analyser_create(&a, VX_TRIANGULATION_DUAL, net);
   if (j->st == VX_OK) j->st = vx_protocol_attach(p, a);
   if (j->st == VX_OK) j->st = vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, 0.5);
-  for (k = 0; k < STEPS && j->st == VX_OK; k++) j->st = vx_protocol_step(p);
+  for (k = 0; k < j->steps && j->st == VX_OK; k++) j->st = vx_protocol_step(p);
   if (j->st == VX_OK) j->st = vx_protocol_save(p, j->path);
   if (j->st == VX_OK) j->st = vx_analyser_cumulative(a, &d);
   if (j->st == VX_OK) {
@@ -64,7 +65,7 @@ static void *run(void *arg)
 
 /* Two protocol runs one after the other and on two threads at once give
  * bitwise the same results (no global mutable state). */
-static void test_two_threads(void)
+static void two_threads(int n, int steps)
 {
   const char *t = getenv("TMPDIR");
   const char *dir = t && *t ? t : ".";
@@ -74,6 +75,8 @@ static void test_two_threads(void)
   for (i = 0; i < 2; i++) {
     memset(&seq[i], 0, sizeof seq[i]);
     memset(&par[i], 0, sizeof par[i]);
+    seq[i].n = par[i].n = n;
+    seq[i].steps = par[i].steps = steps;
     seq[i].seed = par[i].seed = 101 + 7 * (unsigned long)i;
     snprintf(seq[i].path, sizeof seq[i].path, "%s/threads-%ld-seq%d.ckpt", dir, (long)getpid(), i);
     snprintf(par[i].path, sizeof par[i].path, "%s/threads-%ld-par%d.ckpt", dir, (long)getpid(), i);
@@ -105,7 +108,17 @@ static void test_two_threads(void)
   }
 }
 
-static const vxt_case cases[] = {VXT_CASE(test_two_threads)};
+static void test_two_threads(void) { two_threads(4, STEPS); }
+
+/* The same at 12 x 12, where CHOLMOD factors supernodally, through BLAS
+ * (a 4 x 4 network is factored simplicially, without BLAS). Debian 12's
+ * serial OpenBLAS (libopenblas0-serial) is not safe for concurrent calls:
+ * two threads calling dsyrk at once got results off by up to 1% (a
+ * standalone check, docs/performance.md); before the library serialized
+ * its factorizations this test failed. */
+static void test_two_threads_supernodal(void) { two_threads(12, 150); }
+
+static const vxt_case cases[] = {VXT_CASE(test_two_threads), VXT_CASE(test_two_threads_supernodal)};
 
 int main(int argc, char **argv)
 {

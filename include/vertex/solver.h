@@ -12,7 +12,16 @@
  *
  * A solver owns its workspace (one CHOLMOD common each) and may be reused
  * for many networks; it is not shared between threads. Two solvers on two
- * threads never interfere.
+ * threads never interfere: results are bitwise those of the same runs one
+ * after the other. For that the library serializes CHOLMOD's supernodal
+ * factorizations and solves across threads (one process-wide lock), since
+ * the BLAS beneath them may not be thread-safe: Debian 12's
+ * libopenblas0-serial is not (two threads calling dsyrk at once got
+ * results off by up to 1%). Threads therefore share the factorization
+ * work instead of doing it in parallel (fig7 at smoke scale with 2 threads:
+ * 6.8 s wall, 4.3 s without the lock and with wrong last bits); for
+ * parallel ensembles use processes (MPI ranks of the figure programs,
+ * speed_noise --procs).
  *
  * @par Threads inside CHOLMOD: set OMP_THREAD_LIMIT=1
  * Debian's CHOLMOD (and other builds with OpenMP) opens an OpenMP team of a
