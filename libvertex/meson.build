@@ -8,6 +8,7 @@ vx_sources = files(
   'io.c',
   'newton.c',
   'precond.c',
+  'precond_io.c',
   'local.c',
   'solver.c',
   'solver_util.c',

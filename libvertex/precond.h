@@ -34,6 +34,9 @@
 void vx__blas_lock(void);
 void vx__blas_unlock(void);
 
+/* VX_ERR_NOMEM with "out of memory for the preconditioner (what)". */
+vx_status vx__pc_nomem(const char *what);
+
 /* Rank of the Woodbury correction above which the caller refactors. */
 #define VX_PRECOND_MAX_RANK 96
 /* More slots to capture at once than this, and the caller refactors: 4
