@@ -617,269 +617,375 @@ vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *see
   return VX_OK;
 }
 
+/* The state that the iterations of vx__relax_newton share. */
+typedef struct {
+  double ftol;      /* force tolerance */
+  double tau;       /* Levenberg-Marquardt shift */
+  double sigma_min; /* floor shift, VX_NEWTON_SIGMA_MIN mean(H_ii) */
+  double meandiag;  /* mean(H_ii) (1 if zero) */
+  double fbest;     /* smallest max force so far (its state in s->xbest) */
+  double W, fmx;    /* energy and max force at x */
+  int ls_fail;      /* line searches failed in a row */
+  int fallbacks;    /* FIRE bursts and saddle escapes so far */
+  int indefinite;   /* a failed factorization or non-positive curvature in CG */
+  int local_total;  /* local pre-relaxation passes so far */
+  const char *why;  /* why the iterations stopped unconverged */
+} vx__newton_iter;
+
+/* One iteration's Newton step, from its direction to its line search. */
+typedef struct {
+  double slope, pp;  /* g.p, p.p */
+  double cap, lmean; /* step cap (vx__step_cap), mean bond length */
+  double alpha, Wt;  /* accepted step length and its energy */
+  int k;             /* halvings of the line search */
+} vx__newton_step;
+
+/* What a part of one iteration tells the loop of vx__relax_newton. */
+enum {
+  VX_NEWTON_FAILED = -1, /* an error: return its status */
+  VX_NEWTON_GO,          /* go on with this iteration */
+  VX_NEWTON_NEXT,        /* the next iteration (continue) */
+  VX_NEWTON_STOP,        /* leave the iterations (break) */
+  VX_NEWTON_FIRE         /* a FIRE burst (the reason in why) */
+};
+
+/* Hessian and gradient (s->A, s->g) at x, timed; returns the energy. */
+static double vx__newton_assemble(vx_solver *s, vx_network *net, vx_relax_stats *st)
+{
+  double t0 = vx__now(), W;
+  W = vx__hessian_assemble(net, &s->pat, s->A->x, s->g, 0);
+  st->seconds_assembly += vx__now() - t0;
+  return W;
+}
+
+/* A residual concentrated on a few vertices (a bond just split, a bond close
+ * to collapse) is nonlinear there: relax it locally first, so that the
+ * global step starts from a smooth residual. Updates ni->W and ni->fmx (and
+ * the Hessian after a pass); an error at a stop at a short bond. */
+static vx_status vx__newton_prerelax(vx_solver *s, vx_network *net, vx_relax_stats *st,
+                                     vx__newton_iter *ni, int it)
+{
+  size_t nv = net->nv;
+  double *g = s->g;
+  int passes = 0, moved = 1;
+  vx_status r;
+  while (moved && passes < VX_NEWTON_LOCAL_PASSES && ni->local_total < VX_NEWTON_LOCAL_TOTAL) {
+    if ((r = vx__newton_local(s, net, g, ni->fmx, ni->ftol, &moved)) != VX_OK) return r;
+    if (!moved) break;
+    passes++;
+    ni->local_total++;
+    if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
+      st->iterations += it;
+      return vx__fail(VX_ERR_NOT_CONVERGED,
+                      "Newton: bond %ld became shorter than stop_bond_length %g in a local "
+                      "relaxation at iteration %d",
+                      st->short_bond, s->opt.stop_bond_length, it);
+    }
+    ni->W = vx__energy_gradient(net, g);
+    ni->fmx = vx__max_force(nv, g);
+    if (!(ni->fmx >= ni->ftol)) break;
+  }
+  if (passes > 0) {
+    ni->W = vx__newton_assemble(s, net, st);
+    ni->fmx = vx__max_force(nv, g);
+  }
+  return VX_OK;
+}
+
+/* Saddle check at convergence: H + sigma_min I must be positive definite.
+ * VX_NEWTON_STOP at a minimum (or no check), VX_NEWTON_NEXT after a move
+ * along negative curvature, VX_NEWTON_FAILED with *r. */
+static int vx__newton_saddle(vx_solver *s, vx_network *net, vx_relax_stats *st, vx__newton_iter *ni,
+                             vx_status *r)
+{
+  size_t n = 2 * net->nv, i;
+  double lam, *x = net->pos, *g = s->g;
+  int pd;
+  if (!s->opt.saddle_check || ni->fallbacks >= VX_NEWTON_MAX_FALLBACKS) return VX_NEWTON_STOP;
+  /* round-off acceptance says nothing about curvature: not a trigger */
+  if (s->opt.saddle_check == 1 && !ni->indefinite && !(st->fallbacks & ~VX_FALLBACK_ROUNDOFF))
+    return VX_NEWTON_STOP;
+  pd = vx__newton_factor(s, net, ni->sigma_min, st, r);
+  if (pd < 0) return VX_NEWTON_FAILED;
+  if (pd) return VX_NEWTON_STOP;
+  /* find the shift that makes it definite, then the direction */
+  ni->tau = VX_NEWTON_SHIFT_RESTART * ni->meandiag;
+  while ((pd = vx__newton_factor(s, net, ni->tau, st, r)) == 0 &&
+         ni->tau < VX_NEWTON_SHIFT_MAX * ni->meandiag)
+    ni->tau *= 4;
+  if (pd < 0) return VX_NEWTON_FAILED;
+  if (!pd) return VX_NEWTON_STOP;
+  lam = vx__negative_curvature(s, net, ni->tau, st, r);
+  if (*r != VX_OK) return VX_NEWTON_FAILED;
+  if (!(lam < -ni->sigma_min)) return VX_NEWTON_STOP; /* zero modes only: a true minimum */
+  st->fallbacks |= VX_FALLBACK_SADDLE;
+  ni->fallbacks++;
+  {
+    double a =
+        vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP, vx__mean_bond(net), s->opt.stop_bond_length);
+    /* the move along negative curvature lowers W to second order */
+    double *v = s->v, sgn = vx__dot(n, g, v) > 0 ? -1 : 1;
+    for (i = 0; i < n; i++) x[i] += sgn * a * v[i];
+  }
+  ni->fbest = INFINITY;
+  ni->tau = ni->sigma_min;
+  return VX_NEWTON_NEXT;
+}
+
+/* whether the lagged factor preconditions H + tau I (VX_NEWTON_PCG_SHIFT) */
+static int vx__newton_lagged_fits(const vx_solver *s, const vx__newton_iter *ni)
+{
+  return s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
+         ni->tau <= 4 * s->pc.tau0 + VX_NEWTON_PCG_SHIFT * ni->meandiag;
+}
+
+/* The Newton direction p for -g, with sp->slope and sp->pp: the lagged
+ * factor's conjugate gradients while it fits the shift, else a factorization
+ * of H + tau I. VX_NEWTON_GO; VX_NEWTON_NEXT (tau grown) for an ascent
+ * direction; VX_NEWTON_FIRE past the shift limit; VX_NEWTON_FAILED with *r. */
+static int vx__newton_direction(vx_solver *s, vx_network *net, vx_relax_stats *st,
+                                vx__newton_iter *ni, vx__newton_step *sp, vx_status *r)
+{
+  size_t n = 2 * net->nv, nv = net->nv, i;
+  double *g = s->g, *p = s->p;
+  int pd = 0;
+  for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
+  vx__remove_mean(nv, s->gtmp);
+  if (vx__newton_lagged_fits(s, ni)) {
+    /* the factor of an earlier topology, through the slot map */
+    int rebuild = 0;
+    double t0 = vx__now();
+    *r = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
+    st->seconds_analysis += vx__now() - t0;
+    if (*r != VX_OK) return VX_NEWTON_FAILED;
+  }
+  if (vx__newton_lagged_fits(s, ni)) {
+    /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
+     * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
+     * be smaller than what brings the force below the tolerance, since
+     * the next force is ~ eta f_max. The system is shifted by the current
+     * Levenberg-Marquardt tau, as a fresh factorization would be; a
+     * factor made at a much smaller shift is a poor preconditioner for
+     * it, so a grown tau refactors instead. */
+    double eta = fmin(0.1, fmax(ni->fmx, VX_NEWTON_FORCING_SAFETY * ni->ftol / ni->fmx));
+    pd = vx__newton_pcg(s, nv, s->gtmp, p, ni->tau, eta, s->opt.max_pcg_iterations, st, r);
+    if (pd < 0) return VX_NEWTON_FAILED;
+    if (pd == 2) {
+      ni->indefinite = 1;
+      pd = 0;
+    }
+  }
+  if (!pd) {
+    /* factorize H + tau I, growing tau on NOT_POSDEF (solver.md step 2) */
+    for (;;) {
+      pd = vx__newton_factor(s, net, ni->tau, st, r);
+      if (pd < 0) return VX_NEWTON_FAILED;
+      if (pd) break;
+      st->fallbacks |= VX_FALLBACK_SHIFT;
+      ni->indefinite = 1;
+      ni->tau = fmax(4 * ni->tau, VX_NEWTON_SHIFT_RESTART * ni->meandiag);
+      if (ni->tau > VX_NEWTON_SHIFT_MAX * ni->meandiag) break;
+    }
+    if (!pd) {
+      ni->why = "Hessian shift exceeded its limit";
+      return VX_NEWTON_FIRE;
+    }
+    /* (a factorization that succeeded at a Levenberg-Marquardt shift says
+     * nothing about the curvature at the minimum: only a failed one, or
+     * non-positive curvature in CG, triggers the saddle check) */
+    if ((*r = vx__newton_solve(s, s->gtmp, p, n, st)) != VX_OK) return VX_NEWTON_FAILED;
+  }
+  vx__remove_mean(nv, p);
+  sp->slope = vx__dot(n, g, p);
+  sp->pp = vx__dot(n, p, p);
+  if (!(sp->slope < 0)) {
+    ni->tau = fmax(4 * ni->tau, VX_NEWTON_SHIFT_RESTART * ni->meandiag);
+    st->fallbacks |= VX_FALLBACK_SHIFT;
+    s->pc.valid = 0; /* force a fresh, shifted factorization */
+    return VX_NEWTON_NEXT;
+  }
+  return VX_NEWTON_GO;
+}
+
+/* Step cap, then backtracking Armijo line search on W (solver.md steps 3-4)
+ * along p. VX_NEWTON_GO with x at the accepted step; after a failed search
+ * x is restored: VX_NEWTON_NEXT with a grown tau, or VX_NEWTON_FIRE. */
+static int vx__newton_line_search(vx_solver *s, vx_network *net, vx_relax_stats *st,
+                                  vx__newton_iter *ni, vx__newton_step *sp)
+{
+  size_t n = 2 * net->nv, nv = net->nv, i;
+  double alpha, slope = sp->slope, W = ni->W, *x = net->pos, *p = s->p, *x0 = s->x0;
+  int k;
+  sp->lmean = vx__mean_bond(net);
+  sp->cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, sp->lmean, s->opt.stop_bond_length);
+  memcpy(x0, x, n * sizeof(double));
+  alpha = sp->cap;
+  for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
+    int roundoff = fabs(alpha * slope) < VX_NEWTON_ROUNDOFF * DBL_EPSILON * fabs(W), positive;
+    for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
+    sp->Wt = vx__energy_checked(net, &positive);
+    if (!positive) continue;
+    if (roundoff) {
+      /* below round-off the energy cannot rank steps: accept on force */
+      double ft;
+      vx__energy_gradient(net, s->gtmp);
+      ft = vx__max_force(nv, s->gtmp);
+      if (ft < ni->fmx) {
+        st->fallbacks |= VX_FALLBACK_ROUNDOFF;
+        break;
+      }
+      continue;
+    }
+    if (sp->Wt <= W + VX_NEWTON_ARMIJO * alpha * slope) break;
+  }
+  sp->alpha = alpha;
+  sp->k = k;
+  if (k == VX_NEWTON_MAX_BACKTRACK) {
+    memcpy(x, x0, n * sizeof(double));
+    if (++ni->ls_fail >= 3) {
+      ni->why = "line search failed repeatedly";
+      return VX_NEWTON_FIRE;
+    }
+    ni->tau = fmax(16 * ni->tau, VX_NEWTON_SHIFT_RESTART * ni->meandiag);
+    return VX_NEWTON_NEXT;
+  }
+  ni->ls_fail = 0;
+  return VX_NEWTON_GO;
+}
+
+/* The stops at a short bond after a step (iteration it + 1). */
+static vx_status vx__newton_bond_guard(vx_solver *s, vx_network *net, vx_relax_stats *st,
+                                       double lmean, int it)
+{
+  if (!(s->opt.stop_bond_length > 0)) {
+    /* a bond the guard of the step cap halves step after step is
+     * collapsing (no minimum at finite length): stop before its 1/l
+     * Hessian terms overflow; the solver appends the collapse note */
+    long sb = vx__short_bond(net, VX_NEWTON_COLLAPSE * lmean);
+    if (sb >= 0) {
+      st->iterations += it + 1;
+      return vx__fail(VX_ERR_NOT_CONVERGED,
+                      "Newton: bond %ld shrank below %g of the mean bond length at "
+                      "iteration %d",
+                      sb, VX_NEWTON_COLLAPSE, it + 1);
+    }
+  }
+  if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
+    st->iterations += it + 1;
+    return vx__fail(VX_ERR_NOT_CONVERGED,
+                    "Newton: bond %ld became shorter than stop_bond_length %g at iteration %d",
+                    st->short_bond, s->opt.stop_bond_length, it + 1);
+  }
+  return VX_OK;
+}
+
+/* Levenberg-Marquardt update of the shift from the model quality
+ * (solver.md step 6): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
+static void vx__newton_shift_update(const vx_solver *s, vx__newton_iter *ni,
+                                    const vx__newton_step *sp)
+{
+  double alpha = sp->alpha, slope = sp->slope, pp = sp->pp, cap = sp->cap;
+  double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - ni->tau * pp);
+  double act = sp->Wt - ni->W;
+  double rho = pred != 0 ? act / pred : 1;
+  int k = sp->k;
+  if (cap < 0.5 && k == 0 && !(s->opt.stop_bond_length > 0)) {
+    /* the step cap, not the model, limited the step: a step this
+     * short tells nothing of the model's quality (rho ~ 1). (Only for
+     * standalone relaxations, like the bond guard: inside the protocol
+     * the relaxations start next to their minimum and the stop at
+     * lstop handles collapsing bonds; one 10^4-cell step took 16-18
+     * topology rounds with or without this rule.) Shift so
+     * that the next step along p is about as long as this one:
+     * |p(tau)| ~ |p| kappa / (kappa + tau) with kappa = p.H.p / p.p,
+     * as a trust-region radius would (the soft modes that made p long
+     * are damped, the direction turns toward the gradient) */
+    double kappa = (-slope - ni->tau * pp) / pp;
+    if (kappa > 0 && cap > 0)
+      ni->tau = fmin(fmax(ni->tau, kappa * (1 / cap - 1)), VX_NEWTON_SHIFT_MAX * ni->meandiag);
+  } else if (rho > 0.25 && k == 0)
+    ni->tau = fmax(ni->sigma_min, ni->tau / 4);
+  /* a step the line search had to cut by 4 or more is as bad a model
+   * as a low rho: without this, a nearly singular soft mode made the
+   * full step ~2^11 too long in every iteration and Newton crept */
+  else if (k >= 2)
+    ni->tau = fmax(4 * ni->tau, VX_NEWTON_LM_FLOOR * ni->meandiag);
+  else if (rho < 0.25)
+    ni->tau = fmax(2 * ni->tau, VX_NEWTON_LM_FLOOR * ni->meandiag);
+}
+
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
   int max_iter = s->opt.max_iterations > 0 ? s->opt.max_iterations : VX_NEWTON_DEFAULT_ITER;
-  double ftol = s->opt.force_tolerance, *x = net->pos, *g = s->g, *p = s->p, *x0 = s->x0;
-  double tau = 0, sigma_min = 0, meandiag = 0, fbest = INFINITY, W = 0, fmx = INFINITY;
-  int it, ls_fail = 0, fallbacks = 0, indefinite = 0, local_total = 0;
+  double *x = net->pos, *g = s->g;
+  vx__newton_iter ni = {0};
+  vx__newton_step sp;
+  int it, c;
   vx_status r;
-  const char *why = "iteration limit reached";
 
   if (n == 0) return VX_OK;
   if ((r = vx__newton_start(s)) != VX_OK) return r;
   if ((r = vx__newton_prepare(s, net, st)) != VX_OK) return r;
   memcpy(s->xbest, x, n * sizeof(double));
+  ni.ftol = s->opt.force_tolerance;
+  ni.fbest = INFINITY;
+  ni.fmx = INFINITY;
+  ni.why = "iteration limit reached";
 
   for (it = 0; it < max_iter; it++) {
-    double slope, alpha, Wt, pp, cap, lmean;
-    int pd, k;
-    {
-      double t0 = vx__now();
-      W = vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
-      st->seconds_assembly += vx__now() - t0;
-    }
-    fmx = vx__max_force(nv, g);
-    if (local_total < VX_NEWTON_LOCAL_TOTAL && isfinite(fmx) && fmx >= ftol) {
-      /* a residual concentrated on a few vertices (a bond just split, a
-       * bond close to collapse) is nonlinear there: relax it locally
-       * first, so that the global step starts from a smooth residual */
-      int passes = 0, moved = 1;
-      while (moved && passes < VX_NEWTON_LOCAL_PASSES && local_total < VX_NEWTON_LOCAL_TOTAL) {
-        if ((r = vx__newton_local(s, net, g, fmx, ftol, &moved)) != VX_OK) return r;
-        if (!moved) break;
-        passes++;
-        local_total++;
-        if (s->opt.stop_bond_length > 0 &&
-            (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
-          st->iterations += it;
-          return vx__fail(VX_ERR_NOT_CONVERGED,
-                          "Newton: bond %ld became shorter than stop_bond_length %g in a local "
-                          "relaxation at iteration %d",
-                          st->short_bond, s->opt.stop_bond_length, it);
-        }
-        W = vx__energy_gradient(net, g);
-        fmx = vx__max_force(nv, g);
-        if (!(fmx >= ftol)) break;
-      }
-      if (passes > 0) {
-        double t0 = vx__now();
-        W = vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
-        st->seconds_assembly += vx__now() - t0;
-        fmx = vx__max_force(nv, g);
-      }
-    }
-    if (!isfinite(W) || !isfinite(fmx)) {
+    ni.W = vx__newton_assemble(s, net, st);
+    ni.fmx = vx__max_force(nv, g);
+    if (ni.local_total < VX_NEWTON_LOCAL_TOTAL && isfinite(ni.fmx) && ni.fmx >= ni.ftol &&
+        (r = vx__newton_prerelax(s, net, st, &ni, it)) != VX_OK)
+      return r;
+    if (!isfinite(ni.W) || !isfinite(ni.fmx)) {
       memcpy(x, s->xbest, n * sizeof(double));
       return vx__fail(VX_ERR_NUMERIC, "Newton: non-finite energy or force at iteration %d", it);
     }
-    if (fmx < fbest) {
-      fbest = fmx;
+    if (ni.fmx < ni.fbest) {
+      ni.fbest = ni.fmx;
       memcpy(s->xbest, x, n * sizeof(double));
     }
     {
       double sd = 0;
       const double *val = s->A->x;
       for (i = 0; i < n; i++) sd += val[s->pat.diag_slot[i]];
-      meandiag = fabs(sd) / (double)n;
-      if (meandiag == 0) meandiag = 1;
-      sigma_min = VX_NEWTON_SIGMA_MIN * meandiag;
-      if (tau < sigma_min) tau = sigma_min;
+      ni.meandiag = fabs(sd) / (double)n;
+      if (ni.meandiag == 0) ni.meandiag = 1;
+      ni.sigma_min = VX_NEWTON_SIGMA_MIN * ni.meandiag;
+      if (ni.tau < ni.sigma_min) ni.tau = ni.sigma_min;
     }
-    if (fmx < ftol) {
-      /* saddle check: H + sigma_min I must be positive definite */
-      double lam;
-      if (!s->opt.saddle_check || fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
-      /* round-off acceptance says nothing about curvature: not a trigger */
-      if (s->opt.saddle_check == 1 && !indefinite &&
-          !(st->fallbacks & ~VX_FALLBACK_ROUNDOFF))
-        break;
-      pd = vx__newton_factor(s, net, sigma_min, st, &r);
-      if (pd < 0) return r;
-      if (pd) break;
-      /* find the shift that makes it definite, then the direction */
-      tau = VX_NEWTON_SHIFT_RESTART * meandiag;
-      while ((pd = vx__newton_factor(s, net, tau, st, &r)) == 0 &&
-             tau < VX_NEWTON_SHIFT_MAX * meandiag)
-        tau *= 4;
-      if (pd < 0) return r;
-      if (!pd) break;
-      lam = vx__negative_curvature(s, net, tau, st, &r);
-      if (r != VX_OK) return r;
-      if (!(lam < -sigma_min)) break; /* zero modes only: a true minimum */
-      st->fallbacks |= VX_FALLBACK_SADDLE;
-      fallbacks++;
-      {
-        double a = vx__step_cap(net, s->v, VX_NEWTON_SADDLE_STEP, vx__mean_bond(net),
-                                s->opt.stop_bond_length);
-        /* the move along negative curvature lowers W to second order */
-        double *v = s->v, sgn = vx__dot(n, g, v) > 0 ? -1 : 1;
-        for (i = 0; i < n; i++) x[i] += sgn * a * v[i];
-      }
-      fbest = INFINITY;
-      tau = sigma_min;
+    if (ni.fmx < ni.ftol) {
+      if ((c = vx__newton_saddle(s, net, st, &ni, &r)) == VX_NEWTON_FAILED) return r;
+      if (c == VX_NEWTON_STOP) break;
       continue;
     }
-
-    for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
-    vx__remove_mean(nv, s->gtmp);
-    pd = 0;
-    if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
-        tau <= 4 * s->pc.tau0 + VX_NEWTON_PCG_SHIFT * meandiag) {
-      /* the factor of an earlier topology, through the slot map */
-      int rebuild = 0;
-      double t0 = vx__now();
-      r = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
-      st->seconds_analysis += vx__now() - t0;
-      if (r != VX_OK) return r;
-    }
-    if (s->opt.lagged_factor && s->pc.valid && s->opt.max_pcg_iterations > 0 &&
-        tau <= 4 * s->pc.tau0 + VX_NEWTON_PCG_SHIFT * meandiag) {
-      /* inexact Newton (Dembo, Eisenstat & Steihaug 1982): the forcing term
-       * eta = min(0.1, f_max) keeps the convergence quadratic; it need not
-       * be smaller than what brings the force below the tolerance, since
-       * the next force is ~ eta f_max. The system is shifted by the current
-       * Levenberg-Marquardt tau, as a fresh factorization would be; a
-       * factor made at a much smaller shift is a poor preconditioner for
-       * it, so a grown tau refactors instead. */
-      double eta = fmin(0.1, fmax(fmx, VX_NEWTON_FORCING_SAFETY * ftol / fmx));
-      pd = vx__newton_pcg(s, nv, s->gtmp, p, tau, eta, s->opt.max_pcg_iterations, st, &r);
-      if (pd < 0) return r;
-      if (pd == 2) {
-        indefinite = 1;
-        pd = 0;
-      }
-    }
-    if (!pd) {
-      /* factorize H + tau I, growing tau on NOT_POSDEF (solver.md step 2) */
-      for (;;) {
-        pd = vx__newton_factor(s, net, tau, st, &r);
-        if (pd < 0) return r;
-        if (pd) break;
-        st->fallbacks |= VX_FALLBACK_SHIFT;
-        indefinite = 1;
-        tau = fmax(4 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
-        if (tau > VX_NEWTON_SHIFT_MAX * meandiag) break;
-      }
-      if (!pd) {
-        why = "Hessian shift exceeded its limit";
-        goto fire_fallback;
-      }
-      /* (a factorization that succeeded at a Levenberg-Marquardt shift says
-       * nothing about the curvature at the minimum: only a failed one, or
-       * non-positive curvature in CG, triggers the saddle check) */
-      if ((r = vx__newton_solve(s, s->gtmp, p, n, st)) != VX_OK) return r;
-    }
-    vx__remove_mean(nv, p);
-    slope = vx__dot(n, g, p);
-    pp = vx__dot(n, p, p);
-    if (!(slope < 0)) {
-      tau = fmax(4 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
-      st->fallbacks |= VX_FALLBACK_SHIFT;
-      s->pc.valid = 0; /* force a fresh, shifted factorization */
-      continue;
-    }
-    /* step cap, then backtracking Armijo line search on W (steps 3-4) */
-    lmean = vx__mean_bond(net);
-    cap = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, lmean, s->opt.stop_bond_length);
-    memcpy(x0, x, n * sizeof(double));
-    alpha = cap;
-    for (k = 0; k < VX_NEWTON_MAX_BACKTRACK; k++, alpha *= 0.5) {
-      int roundoff = fabs(alpha * slope) < VX_NEWTON_ROUNDOFF * DBL_EPSILON * fabs(W), positive;
-      for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
-      Wt = vx__energy_checked(net, &positive);
-      if (!positive) continue;
-      if (roundoff) {
-        /* below round-off the energy cannot rank steps: accept on force */
-        double ft;
-        vx__energy_gradient(net, s->gtmp);
-        ft = vx__max_force(nv, s->gtmp);
-        if (ft < fmx) {
-          st->fallbacks |= VX_FALLBACK_ROUNDOFF;
-          break;
-        }
-        continue;
-      }
-      if (Wt <= W + VX_NEWTON_ARMIJO * alpha * slope) break;
-    }
-    if (k == VX_NEWTON_MAX_BACKTRACK) {
-      memcpy(x, x0, n * sizeof(double));
-      if (++ls_fail >= 3) {
-        why = "line search failed repeatedly";
-        goto fire_fallback;
-      }
-      tau = fmax(16 * tau, VX_NEWTON_SHIFT_RESTART * meandiag);
-      continue;
-    }
-    ls_fail = 0;
-    if (!(s->opt.stop_bond_length > 0)) {
-      /* a bond the guard of the step cap halves step after step is
-       * collapsing (no minimum at finite length): stop before its 1/l
-       * Hessian terms overflow; the solver appends the collapse note */
-      long sb = vx__short_bond(net, VX_NEWTON_COLLAPSE * lmean);
-      if (sb >= 0) {
-        st->iterations += it + 1;
-        return vx__fail(VX_ERR_NOT_CONVERGED,
-                        "Newton: bond %ld shrank below %g of the mean bond length at "
-                        "iteration %d",
-                        sb, VX_NEWTON_COLLAPSE, it + 1);
-      }
-    }
-    if (s->opt.stop_bond_length > 0 && (st->short_bond = vx__solver_short_bond(s, net)) >= 0) {
-      st->iterations += it + 1;
-      return vx__fail(VX_ERR_NOT_CONVERGED,
-                      "Newton: bond %ld became shorter than stop_bond_length %g at iteration %d",
-                      st->short_bond, s->opt.stop_bond_length, it + 1);
-    }
-    /* Levenberg-Marquardt update of the shift from the model quality
-     * (step 6): predicted dW = a g.p + a^2/2 p.H.p, p.H.p = -g.p - tau p.p */
-    {
-      double pred = alpha * slope + 0.5 * alpha * alpha * (-slope - tau * pp);
-      double act = Wt - W;
-      double rho = pred != 0 ? act / pred : 1;
-      if (cap < 0.5 && k == 0 && !(s->opt.stop_bond_length > 0)) {
-        /* the step cap, not the model, limited the step: a step this
-         * short tells nothing of the model's quality (rho ~ 1). (Only for
-         * standalone relaxations, like the bond guard: inside the protocol
-         * the relaxations start next to their minimum and the stop at
-         * lstop handles collapsing bonds; one 10^4-cell step took 16-18
-         * topology rounds with or without this rule.) Shift so
-         * that the next step along p is about as long as this one:
-         * |p(tau)| ~ |p| kappa / (kappa + tau) with kappa = p.H.p / p.p,
-         * as a trust-region radius would (the soft modes that made p long
-         * are damped, the direction turns toward the gradient) */
-        double kappa = (-slope - tau * pp) / pp;
-        if (kappa > 0 && cap > 0)
-          tau = fmin(fmax(tau, kappa * (1 / cap - 1)), VX_NEWTON_SHIFT_MAX * meandiag);
-      } else if (rho > 0.25 && k == 0)
-        tau = fmax(sigma_min, tau / 4);
-      /* a step the line search had to cut by 4 or more is as bad a model
-       * as a low rho: without this, a nearly singular soft mode made the
-       * full step ~2^11 too long in every iteration and Newton crept */
-      else if (k >= 2)
-        tau = fmax(4 * tau, VX_NEWTON_LM_FLOOR * meandiag);
-      else if (rho < 0.25)
-        tau = fmax(2 * tau, VX_NEWTON_LM_FLOOR * meandiag);
-    }
+    if ((c = vx__newton_direction(s, net, st, &ni, &sp, &r)) == VX_NEWTON_FAILED) return r;
+    if (c == VX_NEWTON_NEXT) continue;
+    if (c == VX_NEWTON_FIRE) goto fire_fallback;
+    if ((c = vx__newton_line_search(s, net, st, &ni, &sp)) == VX_NEWTON_NEXT) continue;
+    if (c == VX_NEWTON_FIRE) goto fire_fallback;
+    if ((r = vx__newton_bond_guard(s, net, st, sp.lmean, it)) != VX_OK) return r;
+    vx__newton_shift_update(s, &ni, &sp);
     continue;
 
   fire_fallback:
-    if (fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
-    fallbacks++;
+    if (ni.fallbacks >= VX_NEWTON_MAX_FALLBACKS) break;
+    ni.fallbacks++;
     st->fallbacks |= VX_FALLBACK_FIRE;
-    r = vx__relax_fire(s, net, st, 0, VX_NEWTON_FIRE_BURST, ftol);
+    r = vx__relax_fire(s, net, st, 0, VX_NEWTON_FIRE_BURST, ni.ftol);
     if (r != VX_OK && r != VX_ERR_NOT_CONVERGED) return r;
     /* FIRE leaves x at its own best state; track from there */
-    fbest = INFINITY;
-    tau = VX_NEWTON_SHIFT_RESTART * meandiag;
-    ls_fail = 0;
+    ni.fbest = INFINITY;
+    ni.tau = VX_NEWTON_SHIFT_RESTART * ni.meandiag;
+    ni.ls_fail = 0;
   }
   st->iterations += it;
-  if (fmx < ftol) return VX_OK;
-  if (fbest < fmx) memcpy(x, s->xbest, n * sizeof(double));
+  if (ni.fmx < ni.ftol) return VX_OK;
+  if (ni.fbest < ni.fmx) memcpy(x, s->xbest, n * sizeof(double));
   return vx__fail(VX_ERR_NOT_CONVERGED,
                   "Newton: max force %.3g above tolerance %.3g after %d iterations (%s); "
                   "best state kept",
-                  fmin(fbest, fmx), ftol, it, why);
+                  fmin(ni.fbest, ni.fmx), ni.ftol, it, ni.why);
 }
