@@ -130,19 +130,13 @@ static int vx__hexval(char c)
   return -1;
 }
 
-/* Parse the protocol section into p (fields) and o (options). */
-static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
-                                      vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
-                                      vx__pc_saved *pcs, double **fvals, size_t *fn, double *ftau,
-                                      long **merges, size_t *nm, double *noise_dl)
+/* The "time", "boxmode" and "noise" lines into p (before format 3 the noise
+ * line holds delta_lambda: into *noise_dl). */
+static vx_status vx__checkpoint_parse_state(vx_reader *r, long version, vx_protocol *p,
+                                            double *noise_dl)
 {
   vx_status st;
-  long mode, seed;
-  size_t n, i;
-  const size_t max_rng = 1 << 16;
-  vx_solver_options *so = &o->solver;
-  int method, ordering;
-  vx_protocol_options_init(o);
+  long mode;
   if ((st = vx__read_keyword(r, "time")) != VX_OK ||
       (st = vx__read_double(r, "time", &p->time)) != VX_OK ||
       (st = vx__read_double(r, "time origin", &p->t_origin)) != VX_OK ||
@@ -163,6 +157,16 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
       (st = vx__read_double(r, "lambda0", &p->lambda0)) != VX_OK ||
       (version < 3 && (st = vx__read_double(r, "delta_lambda", noise_dl)) != VX_OK))
     return st;
+  return VX_OK;
+}
+
+/* The "options" line and the topology options into o; *noise_dl is the
+ * noise line's delta_lambda (before format 3). */
+static vx_status vx__checkpoint_parse_options(vx_reader *r, long version, vx_protocol_options *o,
+                                              const double *noise_dl)
+{
+  vx_status st;
+  long seed;
   if ((st = vx__read_keyword(r, "options")) != VX_OK ||
       (st = vx__read_double(r, "dt", &o->dt)) != VX_OK ||
       (st = vx__read_double(r, "tau", &o->tau)) != VX_OK ||
@@ -182,7 +186,15 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
     return vx__fail(VX_ERR_FORMAT, "line %ld: delta_lambda %g of the \"noise\" line differs from "
                                    "the options' %g",
                     r->line, *noise_dl, o->delta_lambda);
-  if ((st = vx__topology_options_parse(r, &o->topo)) != VX_OK) return st;
+  return vx__topology_options_parse(r, &o->topo);
+}
+
+/* The "solver", "dynamics" (format 2 on) and "local" (format 3 on) lines into o. */
+static vx_status vx__checkpoint_parse_solver(vx_reader *r, long version, vx_protocol_options *o)
+{
+  vx_status st;
+  vx_solver_options *so = &o->solver;
+  int method, ordering;
   if ((st = vx__read_keyword(r, "solver")) != VX_OK ||
       (st = vx__read_int(r, "solver method", 0, 4, &method)) != VX_OK ||
       (st = vx__read_double(r, "force tolerance", &so->force_tolerance)) != VX_OK ||
@@ -220,16 +232,15 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
   } else {
     o->global_interval = 1;
   }
-  if ((st = vx__read_keyword(r, "counts")) != VX_OK ||
-      (st = vx__read_size(r, "T1 count", (size_t)LONG_MAX, &p->counts.t1)) != VX_OK ||
-      (st = vx__read_size(r, "reverted T1 count", (size_t)LONG_MAX, &p->counts.t1_reverted)) !=
-          VX_OK ||
-      (st = vx__read_size(r, "extrusion count", (size_t)LONG_MAX, &p->counts.extrusions)) !=
-          VX_OK ||
-      (st = vx__read_size(r, "division count", (size_t)LONG_MAX, &p->counts.divisions)) != VX_OK ||
-      (st = vx__read_size(r, "merge count", (size_t)LONG_MAX, &p->counts.merges)) != VX_OK ||
-      (st = vx__read_size(r, "split count", (size_t)LONG_MAX, &p->counts.splits)) != VX_OK)
-    return st;
+  return VX_OK;
+}
+
+/* The "rng" line: the generator state (*rng_n bytes, allocated into *rng_state). */
+static vx_status vx__checkpoint_parse_rng(vx_reader *r, unsigned char **rng_state, size_t *rng_n)
+{
+  vx_status st;
+  size_t n, i;
+  const size_t max_rng = 1 << 16;
   if ((st = vx__read_keyword(r, "rng")) != VX_OK || (st = vx__read_keyword(r, VX_RNG_NAME)) != VX_OK ||
       (st = vx__read_size(r, "generator state size", max_rng, &n)) != VX_OK)
     return st;
@@ -250,6 +261,33 @@ static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p
   }
   r->p += 2 * n;
   *rng_n = n;
+  return VX_OK;
+}
+
+/* Parse the protocol section into p (fields) and o (options). */
+static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
+                                      vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
+                                      vx__pc_saved *pcs, double **fvals, size_t *fn, double *ftau,
+                                      long **merges, size_t *nm, double *noise_dl)
+{
+  vx_status st;
+  size_t i;
+  vx_protocol_options_init(o);
+  if ((st = vx__checkpoint_parse_state(r, version, p, noise_dl)) != VX_OK ||
+      (st = vx__checkpoint_parse_options(r, version, o, noise_dl)) != VX_OK ||
+      (st = vx__checkpoint_parse_solver(r, version, o)) != VX_OK)
+    return st;
+  if ((st = vx__read_keyword(r, "counts")) != VX_OK ||
+      (st = vx__read_size(r, "T1 count", (size_t)LONG_MAX, &p->counts.t1)) != VX_OK ||
+      (st = vx__read_size(r, "reverted T1 count", (size_t)LONG_MAX, &p->counts.t1_reverted)) !=
+          VX_OK ||
+      (st = vx__read_size(r, "extrusion count", (size_t)LONG_MAX, &p->counts.extrusions)) !=
+          VX_OK ||
+      (st = vx__read_size(r, "division count", (size_t)LONG_MAX, &p->counts.divisions)) != VX_OK ||
+      (st = vx__read_size(r, "merge count", (size_t)LONG_MAX, &p->counts.merges)) != VX_OK ||
+      (st = vx__read_size(r, "split count", (size_t)LONG_MAX, &p->counts.splits)) != VX_OK)
+    return st;
+  if ((st = vx__checkpoint_parse_rng(r, rng_state, rng_n)) != VX_OK) return st;
   if (version >= 3) {
     if ((st = vx__pc_parse(r, pcs)) != VX_OK) return st;
   } else {
