@@ -218,9 +218,95 @@ static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
   return -1;
 }
 
+/* For every vertex w the vertices u < w that share a cell with it,
+ * sorted, one list after the other in list[]; cnt[w] = 1 + their number.
+ * Through the vertex -> cells incidence and a stamp per vertex (linear in
+ * the pattern's size; no global sort). */
+static vx_status vx__pattern_neighbours(const vx_network *net, int *list, int *cnt)
+{
+  size_t nv = net->nv, ne = net->cell_start[net->nc], c, k, w, np;
+  size_t *vstart = vx__calloc(nv + 1, sizeof(size_t));
+  size_t *fill = vx__malloc_array(nv + 1, sizeof(size_t));
+  int *vcell = vx__malloc_array(ne ? ne : 1, sizeof(int));
+  int *seen = vx__malloc_array(nv ? nv : 1, sizeof(int));
+  if (!vstart || !fill || !vcell || !seen) {
+    vx__free(vstart);
+    vx__free(fill);
+    vx__free(vcell);
+    vx__free(seen);
+    return vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
+  }
+  for (c = 0; c < net->nc; c++)
+    for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+      vstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
+  for (k = 0; k < nv; k++) vstart[k + 1] += vstart[k];
+  memcpy(fill, vstart, (nv + 1) * sizeof(size_t));
+  for (c = 0; c < net->nc; c++)
+    for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
+      vcell[fill[vx__edge_from(net, net->cell_edge[k])]++] = (int)c;
+  for (k = 0; k < nv; k++) seen[k] = -1;
+  for (w = 0, np = 0; w < nv; w++) {
+    size_t first = np, a, b, e;
+    for (a = vstart[w]; a < vstart[w + 1]; a++) {
+      size_t cc = (size_t)vcell[a];
+      for (e = net->cell_start[cc]; e < net->cell_start[cc + 1]; e++) {
+        int u = vx__edge_from(net, net->cell_edge[e]);
+        if ((size_t)u >= w || seen[u] == (int)w) continue;
+        seen[u] = (int)w;
+        list[np++] = u;
+      }
+    }
+    for (a = first + 1; a < np; a++) { /* insertion sort: ~10 entries */
+      int x = list[a];
+      for (b = a; b > first && list[b - 1] > x; b--) list[b] = list[b - 1];
+      list[b] = x;
+    }
+    cnt[w] = (int)(np - first) + 1;
+  }
+  vx__free(vstart);
+  vx__free(fill);
+  vx__free(vcell);
+  vx__free(seen);
+  return VX_OK;
+}
+
+/* The slots of the diagonal, of each cell's dense block (local dof
+ * a = 2 i + x, row-major (2n)^2) and of each bond's 4 x 4 block in the
+ * pattern p (its colptr and rowind complete); verts: room for max_sides. */
+static void vx__pattern_slots(const vx_network *net, vx_hessian_pattern *p, int *verts)
+{
+  size_t nv = net->nv, c, k;
+  for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);
+  {
+    size_t off = 0;
+    for (c = 0; c < net->nc; c++) {
+      size_t n = vx__cell_polygon(net, c, verts, NULL), a, bb;
+      p->cell_slot_start[c] = off;
+      for (a = 0; a < 2 * n; a++)
+        for (bb = 0; bb < 2 * n; bb++) {
+          int gi = 2 * verts[a / 2] + (int)(a & 1), gj = 2 * verts[bb / 2] + (int)(bb & 1);
+          p->cell_slot[off + a * 2 * n + bb] = gi <= gj ? vx__find_slot(p, gi, gj) : -1;
+        }
+      off += 4 * n * n;
+    }
+    p->cell_slot_start[net->nc] = off;
+  }
+  for (k = 0; k < net->nb; k++) {
+    int dof[4], a, bb;
+    dof[0] = 2 * net->bond_v[2 * k];
+    dof[1] = dof[0] + 1;
+    dof[2] = 2 * net->bond_v[2 * k + 1];
+    dof[3] = dof[2] + 1;
+    for (a = 0; a < 4; a++)
+      for (bb = 0; bb < 4; bb++)
+        p->bond_slot[16 * k + 4 * a + bb] =
+            dof[a] <= dof[bb] ? vx__find_slot(p, dof[a], dof[bb]) : -1;
+  }
+}
+
 vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
 {
-  size_t nv = net->nv, npairs = 0, c, k, np = 0, nslots = 0;
+  size_t nv = net->nv, npairs = 0, c, k, nslots = 0;
   int *pairs = NULL;
   int *verts = NULL, *cnt = NULL;
   vx_status st = VX_OK;
@@ -251,59 +337,9 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }
-  /* for every vertex w the vertices u < w that share a cell with it,
-   * sorted: through the vertex -> cells incidence and a stamp per vertex
-   * (linear in the pattern's size; no global sort) */
-  {
-    size_t ne = net->cell_start[net->nc], *vstart, *fill, w;
-    int *vcell, *seen, *list;
-    vstart = vx__calloc(nv + 1, sizeof(size_t));
-    fill = vx__malloc_array(nv + 1, sizeof(size_t));
-    vcell = vx__malloc_array(ne ? ne : 1, sizeof(int));
-    seen = vx__malloc_array(nv ? nv : 1, sizeof(int));
-    list = pairs; /* npairs + nv >= the number of (u < w) pairs */
-    if (!vstart || !fill || !vcell || !seen) {
-      vx__free(vstart);
-      vx__free(fill);
-      vx__free(vcell);
-      vx__free(seen);
-      st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)",
-                    nv);
-      goto done;
-    }
-    for (c = 0; c < net->nc; c++)
-      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
-        vstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
-    for (k = 0; k < nv; k++) vstart[k + 1] += vstart[k];
-    memcpy(fill, vstart, (nv + 1) * sizeof(size_t));
-    for (c = 0; c < net->nc; c++)
-      for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
-        vcell[fill[vx__edge_from(net, net->cell_edge[k])]++] = (int)c;
-    for (k = 0; k < nv; k++) seen[k] = -1;
-    /* cnt[w] = 1 + number of u < w; the lists one after the other */
-    for (w = 0, np = 0; w < nv; w++) {
-      size_t first = np, a, b, e;
-      for (a = vstart[w]; a < vstart[w + 1]; a++) {
-        size_t cc = (size_t)vcell[a];
-        for (e = net->cell_start[cc]; e < net->cell_start[cc + 1]; e++) {
-          int u = vx__edge_from(net, net->cell_edge[e]);
-          if ((size_t)u >= w || seen[u] == (int)w) continue;
-          seen[u] = (int)w;
-          list[np++] = u;
-        }
-      }
-      for (a = first + 1; a < np; a++) { /* insertion sort: ~10 entries */
-        int x = list[a];
-        for (b = a; b > first && list[b - 1] > x; b--) list[b] = list[b - 1];
-        list[b] = x;
-      }
-      cnt[w] = (int)(np - first) + 1;
-    }
-    vx__free(vstart);
-    vx__free(fill);
-    vx__free(vcell);
-    vx__free(seen);
-  }
+  /* for every vertex w the vertices u < w that share a cell with it
+   * (npairs + nv >= their number) */
+  if ((st = vx__pattern_neighbours(net, pairs, cnt)) != VX_OK) goto done;
   /* column 2w has 2 (cnt - 1) + 1 rows, column 2w+1 has 2 (cnt - 1) + 2 */
   p->colptr[0] = 0;
   for (k = 0; k < nv; k++) {
@@ -333,33 +369,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
       p->rowind[c1++] = (int)(2 * w + 1);
     }
   }
-  for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);
-  /* cell slot maps: local dof a = 2 i + x, row-major (2n)^2 */
-  {
-    size_t off = 0;
-    for (c = 0; c < net->nc; c++) {
-      size_t n = vx__cell_polygon(net, c, verts, NULL), a, bb;
-      p->cell_slot_start[c] = off;
-      for (a = 0; a < 2 * n; a++)
-        for (bb = 0; bb < 2 * n; bb++) {
-          int gi = 2 * verts[a / 2] + (int)(a & 1), gj = 2 * verts[bb / 2] + (int)(bb & 1);
-          p->cell_slot[off + a * 2 * n + bb] = gi <= gj ? vx__find_slot(p, gi, gj) : -1;
-        }
-      off += 4 * n * n;
-    }
-    p->cell_slot_start[net->nc] = off;
-  }
-  for (k = 0; k < net->nb; k++) {
-    int dof[4], a, bb;
-    dof[0] = 2 * net->bond_v[2 * k];
-    dof[1] = dof[0] + 1;
-    dof[2] = 2 * net->bond_v[2 * k + 1];
-    dof[3] = dof[2] + 1;
-    for (a = 0; a < 4; a++)
-      for (bb = 0; bb < 4; bb++)
-        p->bond_slot[16 * k + 4 * a + bb] =
-            dof[a] <= dof[bb] ? vx__find_slot(p, dof[a], dof[bb]) : -1;
-  }
+  vx__pattern_slots(net, p, verts);
   p->topology_version = net->topology_version;
   p->owner = net;
 done:
