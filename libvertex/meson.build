@@ -9,6 +9,7 @@ vx_sources = files(
   'newton.c',
   'precond.c',
   'precond_io.c',
+  'solver_patches.c',
   'local.c',
   'solver.c',
   'solver_util.c',

@@ -1,15 +1,12 @@
 /* Newton's method with the sparse analytic Hessian factored by CHOLMOD
  * (solver.md, "Newton design"). */
-#include "solver_internal.h"
+#include "newton_internal.h"
 
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
 #define VX_NEWTON_DEFAULT_ITER 200
-/* Floor shift sigma_min relative to mean(H_ii): lifts the two translation
- * zero modes without changing converged steps (solver.md). */
-#define VX_NEWTON_SIGMA_MIN 1e-10
 /* Shift after a failed factorization: max(4 tau, this * mean(H_ii)). */
 #define VX_NEWTON_SHIFT_RESTART 1e-3
 /* Above this shift (relative to mean(H_ii)) Newton falls back to FIRE. */
@@ -17,7 +14,6 @@
 #define VX_NEWTON_LM_FLOOR 1e-6     /* smallest grown LM shift / mean(H_ii) */
 #define VX_NEWTON_COLLAPSE 1e-6     /* bond / mean bond: collapsed (standalone relaxations) */
 #define VX_NEWTON_ARMIJO 1e-4       /* Armijo constant c1 */
-#define VX_NEWTON_STEP_CAP 0.5      /* max vertex displacement / mean bond length */
 #define VX_NEWTON_ROUNDOFF 1e3      /* |predicted dW| < this eps |W|: round-off regime */
 #define VX_NEWTON_MAX_BACKTRACK 40  /* halvings in one line search */
 #define VX_NEWTON_FIRE_BURST 500    /* FIRE steps in one fallback burst */
@@ -30,27 +26,13 @@
  * changes the preconditioned spectrum by (1 + tau / lambda) only. */
 #define VX_NEWTON_PCG_SHIFT 1e-3
 /* Local relaxation (local.h): trigger ratio max force / rms force, seed
- * threshold (fraction of the max force), seeds, rings, iterations, passes
- * before one global iteration and in one relaxation. */
+ * threshold (fraction of the max force), seeds (rings and iterations in
+ * newton_internal.h), passes before one global iteration and in one
+ * relaxation. */
 #define VX_NEWTON_LOCAL_RATIO 10.0
 #define VX_NEWTON_LOCAL_SEED 0.2
 #define VX_NEWTON_LOCAL_SEEDS 8
-#define VX_NEWTON_LOCAL_RINGS 1
-#define VX_NEWTON_LOCAL_ITER 10
 #define VX_NEWTON_LOCAL_PASSES 3
-/* Patches between global force balances are relaxed to this max force (or
- * the solver's tolerance if larger) [K A0^{3/2}]: they only have to place
- * short bonds well against l_T1 (a force f moves a vertex by ~f / k, here
- * ~1e-5 against l_T1 = 1e-2); the next global balance converges fully. */
-#define VX_PATCH_TOL 1e-5
-/* a predictor step that inverts a cell is halved at most this often */
-#define VX_NEWTON_PREDICT_HALVINGS 6
-/* The predictor's conjugate gradients: at most this many iterations, to
- * this relative residual (a Newton step as inexact as the global
- * iterations' first, eta = 0.1; measured: 2 iterations as accurate in the
- * T1 rate, docs/performance.md section 6) */
-#define VX_NEWTON_PREDICT_PCG 10
-#define VX_NEWTON_PREDICT_ETA 0.1
 #define VX_NEWTON_LOCAL_TOTAL 12
 
 static vx_status vx__cholmod_status(vx_solver *s, const char *what)
@@ -84,7 +66,7 @@ void vx__newton_free(vx_solver *s)
   s->L_hash = 0;
 }
 
-static vx_status vx__newton_start(vx_solver *s)
+vx_status vx__newton_start(vx_solver *s)
 {
   if (s->cm_started) return VX_OK;
   if (!cholmod_start(&s->cm)) return vx__fail(VX_ERR_NUMERIC, "cholmod_start failed");
@@ -145,7 +127,7 @@ static vx_status vx__newton_analyze(vx_solver *s, cholmod_sparse *A, vx_relax_st
 /* Make the pattern and matrix match the network's topology. The analysis
  * and factor of an earlier topology are kept: they precondition the new
  * one through the slot map (precond.h) until a refactorization. */
-static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats *st)
+vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats *st)
 {
   unsigned long long h = vx__topology_hash(net);
   vx_status r;
@@ -180,8 +162,8 @@ static vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_rela
 /* Factorize H + tau I (analysing the current pattern first if L is of an
  * earlier topology). Returns 1 if positive definite (L then also becomes
  * the preconditioner's new base), 0 if not, -1 on an error (*err set). */
-static int vx__newton_factor(vx_solver *s, const vx_network *net, double tau,
-                             vx_relax_stats *st, vx_status *err)
+int vx__newton_factor(vx_solver *s, const vx_network *net, double tau, vx_relax_stats *st,
+                      vx_status *err)
 {
   double beta[2] = {tau, 0}, t0;
   int ok, lock;
@@ -250,7 +232,7 @@ static double vx__dot(size_t n, const double *a, const double *b)
 }
 
 /* Mean bond length, the length scale of step caps. */
-static double vx__mean_bond(const vx_network *net)
+double vx__mean_bond(const vx_network *net)
 {
   double sum = 0, l[2];
   size_t b;
@@ -349,8 +331,8 @@ static vx_status vx__newton_precondition(vx_solver *s, const double *r, double *
   return e;
 }
 
-static int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, double sigma,
-                          double eta, int maxit, vx_relax_stats *st, vx_status *err)
+int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, double sigma,
+                   double eta, int maxit, vx_relax_stats *st, vx_status *err)
 {
   size_t n = 2 * nv, i;
   double *r = s->r, *z = s->z, *p = s->v, *q = s->q, rz, bn, t0;
@@ -524,97 +506,6 @@ static vx_status vx__newton_local(vx_solver *s, vx_network *net, const double *g
     return vx__local_relax(&s->local, net, s->pat_hash, seeds, ns, VX_NEWTON_LOCAL_RINGS,
                            fmax(ftol, 2 * rms), VX_NEWTON_LOCAL_ITER, 0, &sb, moved);
   }
-}
-
-vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax_stats *rs)
-{
-  size_t n = 2 * net->nv, nv = net->nv, i;
-  double *g, *p, *x = net->pos, *x0, alpha, lmean, pmax = 0, sigma = 0;
-  int k, rebuild = 0, positive = 0, pd;
-  vx_status st;
-  *moved = 0;
-  if (n == 0 || !s->opt.lagged_factor) return VX_OK;
-  if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
-  g = s->g; /* (the work vectors exist from here) */
-  p = s->p;
-  x0 = s->x0;
-  /* One inexact Newton step on the current Hessian, preconditioned by the
-   * lagged factor with its rows brought up to date as in a global
-   * iteration. (One application of the lagged factor alone, the Hessian
-   * of the last factorization, left ~1/4 of a step's displacement behind
-   * and raised the T1 rate by 8% at K = 20: docs/performance.md.) */
-  if ((st = vx__newton_start(s)) != VX_OK) return st;
-  if ((st = vx__newton_prepare(s, net, rs)) != VX_OK) return st;
-  {
-    double t0 = vx__now();
-    vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
-    rs->seconds_assembly += vx__now() - t0;
-  }
-  for (i = 0; i < n; i++) sigma += ((const double *)s->A->x)[s->pat.diag_slot[i]];
-  sigma = VX_NEWTON_SIGMA_MIN * (sigma != 0 ? fabs(sigma) / (double)n : 1); /* the floor shift */
-  if (s->pc.valid) {
-    double t0 = vx__now();
-    st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
-    rs->seconds_analysis += vx__now() - t0;
-    if (st != VX_OK) return st;
-  }
-  if (!s->pc.valid || rebuild) {
-    /* the lagged factor cannot represent this network any more (too many
-     * new vertices or captured rows): factor it now, as the next global
-     * iteration would (it becomes the lagged factor). Skipping the
-     * predictor instead left a third of the steps at K = 50 without one. */
-    pd = vx__newton_factor(s, net, sigma, rs, &st);
-    if (pd < 0) return st;
-    if (pd == 0) return VX_OK; /* not positive definite: the patches and the next global balance */
-  }
-  for (i = 0; i < n; i++) s->gtmp[i] = -g[i];
-  vx__remove_mean(nv, s->gtmp);
-  /* (an iteration limit or negative curvature leaves the conjugate
-   * gradients' last iterate, still a descent direction) */
-  pd = vx__newton_pcg(s, nv, s->gtmp, p, sigma, VX_NEWTON_PREDICT_ETA, VX_NEWTON_PREDICT_PCG,
-                      rs, &st);
-  if (pd < 0) return st;
-  vx__remove_mean(nv, p);
-  lmean = vx__mean_bond(net);
-  for (i = 0; i < nv; i++) {
-    double d = sqrt(p[2 * i] * p[2 * i] + p[2 * i + 1] * p[2 * i + 1]);
-    if (d > pmax) pmax = d;
-  }
-  alpha = pmax > VX_NEWTON_STEP_CAP * lmean ? VX_NEWTON_STEP_CAP * lmean / pmax : 1;
-  memcpy(x0, x, n * sizeof(double));
-  for (k = 0; k < VX_NEWTON_PREDICT_HALVINGS; k++, alpha *= 0.5) {
-    for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
-    vx__energy_checked(net, &positive);
-    if (positive) break;
-  }
-  if (!positive) {
-    memcpy(x, x0, n * sizeof(double));
-    return VX_OK;
-  }
-  *moved = 1;
-  return VX_OK;
-}
-
-vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *seeds,
-                                   const size_t *start, size_t ngroups, long *short_bond,
-                                   long *iterations)
-{
-  unsigned long long h = vx__topology_hash(net);
-  size_t k;
-  long it0 = 0;
-  *short_bond = -1;
-  for (k = 0; k < ngroups; k++) {
-    int moved;
-    vx_status st;
-    it0 = s->local.hash == h ? s->local.iterations : 0;
-    st = vx__local_relax(&s->local, net, h, seeds + start[k], start[k + 1] - start[k],
-                         VX_NEWTON_LOCAL_RINGS, fmax(s->opt.force_tolerance, VX_PATCH_TOL),
-                         VX_NEWTON_LOCAL_ITER, s->opt.stop_bond_length, short_bond, &moved);
-    if (iterations) *iterations += s->local.iterations - it0;
-    if (st != VX_OK) return st;
-    if (*short_bond >= 0) return VX_OK;
-  }
-  return VX_OK;
 }
 
 /* The state that the iterations of vx__relax_newton share. */
