@@ -166,16 +166,13 @@ int vx__newton_factor(vx_solver *s, const vx_network *net, double tau, vx_relax_
                       vx_status *err)
 {
   double beta[2] = {tau, 0}, t0;
-  int ok, lock;
+  int ok;
   if (!s->L || s->L_hash != s->pat_hash || s->L->n != s->pat.ndof) {
     if ((*err = vx__newton_analyze(s, s->A, st)) != VX_OK) return -1;
   }
   s->pc.valid = 0;
   t0 = vx__now();
-  lock = s->L->is_super; /* (BLAS only in the supernodal path) */
-  if (lock) vx__blas_lock();
-  ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
-  if (lock) vx__blas_unlock();
+  ok = vx__chol_factorize(s->A, beta, s->L, &s->cm);
   st->seconds_factorize += vx__now() - t0;
   st->factorizations++;
   s->factor_ok = 0;
@@ -196,11 +193,9 @@ static vx_status vx__newton_solve(vx_solver *s, const double *b, double *x, size
                                   vx_relax_stats *st)
 {
   double t0 = vx__now();
-  int ok, lock = s->L->is_super;
+  int ok;
   memcpy(s->B->x, b, n * sizeof(double));
-  if (lock) vx__blas_lock();
-  ok = cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm);
-  if (lock) vx__blas_unlock();
+  ok = vx__chol_solve(CHOLMOD_A, s->L, s->B, &s->X, &s->Y, &s->E, &s->cm);
   st->seconds_solve += vx__now() - t0;
   if (!ok || !s->X) return vx__cholmod_status(s, "cholmod_solve2");
   memcpy(x, s->X->x, n * sizeof(double));
@@ -232,6 +227,16 @@ static double vx__dot(size_t n, const double *a, const double *b)
 }
 
 /* Mean bond length, the length scale of step caps. */
+double vx__newton_mean_diag(const vx_solver *s)
+{
+  const double *val = s->A->x;
+  double sd = 0;
+  size_t i, n = s->pat.ndof;
+  for (i = 0; i < n; i++) sd += val[s->pat.diag_slot[i]];
+  sd = fabs(sd) / (double)n;
+  return sd == 0 ? 1 : sd;
+}
+
 double vx__mean_bond(const vx_network *net)
 {
   double sum = 0, l[2];
@@ -261,8 +266,8 @@ double vx__mean_bond(const vx_network *net)
  * stationary preparation of examples/speed ran out of the 20 topology
  * rounds at every sub-step depth; without it (as before the guard
  * existed) the same step takes 16-18 rounds. So it is off there. */
-static double vx__step_cap(const vx_network *net, const double *p, double frac, double lmean,
-                           double lstop)
+double vx__step_cap(const vx_network *net, const double *p, double frac, double lmean,
+                    double lstop)
 {
   double a = 1.0, lim = frac * lmean;
   size_t v, b;
@@ -403,12 +408,9 @@ vx_status vx__solver_state_import(vx_solver *s, const vx_network *net, const vx_
   memcpy(A0->x, sv->val, sv->bnnz * sizeof(double));
   r = vx__newton_analyze(s, A0, &st);
   if (r == VX_OK) {
-    int lock = s->L->is_super;
     beta[0] = sv->tau0;
     beta[1] = 0;
-    if (lock) vx__blas_lock();
-    ok = cholmod_factorize_p(A0, beta, NULL, 0, s->L, &s->cm);
-    if (lock) vx__blas_unlock();
+    ok = vx__chol_factorize(A0, beta, s->L, &s->cm);
     if (!ok || s->cm.status < 0)
       r = s->cm.status == CHOLMOD_NOT_POSDEF
               ? vx__fail(VX_ERR_FORMAT, "stored preconditioner matrix is not positive definite")
@@ -807,7 +809,7 @@ static void vx__newton_shift_update(const vx_solver *s, vx__newton_iter *ni,
 
 vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
 {
-  size_t n = 2 * net->nv, nv = net->nv, i;
+  size_t n = 2 * net->nv, nv = net->nv;
   int max_iter = s->opt.max_iterations > 0 ? s->opt.max_iterations : VX_NEWTON_DEFAULT_ITER;
   double *x = net->pos, *g = s->g;
   vx__newton_iter ni = {0};
@@ -839,11 +841,7 @@ vx_status vx__relax_newton(vx_solver *s, vx_network *net, vx_relax_stats *st)
       memcpy(s->xbest, x, n * sizeof(double));
     }
     {
-      double sd = 0;
-      const double *val = s->A->x;
-      for (i = 0; i < n; i++) sd += val[s->pat.diag_slot[i]];
-      ni.meandiag = fabs(sd) / (double)n;
-      if (ni.meandiag == 0) ni.meandiag = 1;
+      ni.meandiag = vx__newton_mean_diag(s);
       ni.sigma_min = VX_NEWTON_SIGMA_MIN * ni.meandiag;
       if (ni.tau < ni.sigma_min) ni.tau = ni.sigma_min;
     }

@@ -27,7 +27,13 @@ int vx__newton_factor(vx_solver *s, const vx_network *net, double tau, vx_relax_
  * converged, 0 not, 2 non-positive curvature, -1 error (*err set). */
 int vx__newton_pcg(vx_solver *s, size_t nv, const double *b, double *x, double sigma,
                    double eta, int maxit, vx_relax_stats *st, vx_status *err);
+/* mean |H_ii| of the assembled Hessian (1 if 0): the scale of the shifts */
+double vx__newton_mean_diag(const vx_solver *s);
 /* Mean bond length of the network. */
 double vx__mean_bond(const vx_network *net);
+/* Largest a <= 1 with every vertex moving at most frac lmean along a p
+ * and, when lstop <= 0, no bond shrinking below half its length. */
+double vx__step_cap(const vx_network *net, const double *p, double frac, double lmean,
+                    double lstop);
 
 #endif

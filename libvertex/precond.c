@@ -29,19 +29,34 @@ static pthread_mutex_t vx_blas_mutex = PTHREAD_MUTEX_INITIALIZER;
  * 6.8 s wall instead of 4.3 s; one thread pays an uncontended lock per
  * factorization or solve.) */
 
-void vx__blas_lock(void) { (void)pthread_mutex_lock(&vx_blas_mutex); }
+static void vx__blas_lock(void) { (void)pthread_mutex_lock(&vx_blas_mutex); }
 
-void vx__blas_unlock(void) { (void)pthread_mutex_unlock(&vx_blas_mutex); }
+static void vx__blas_unlock(void) { (void)pthread_mutex_unlock(&vx_blas_mutex); }
+
+int vx__chol_factorize(cholmod_sparse *A, double beta[2], cholmod_factor *L, cholmod_common *cm)
+{
+  int ok, lock = L->is_super; /* (simplicial factors call no BLAS) */
+  if (lock) vx__blas_lock();
+  ok = cholmod_factorize_p(A, beta, NULL, 0, L, cm);
+  if (lock) vx__blas_unlock();
+  return ok;
+}
+
+int vx__chol_solve(int sys, cholmod_factor *L, cholmod_dense *B, cholmod_dense **X,
+                   cholmod_dense **Y, cholmod_dense **E, cholmod_common *cm)
+{
+  int ok, lock = L->is_super;
+  if (lock) vx__blas_lock();
+  ok = cholmod_solve2(sys, L, B, NULL, X, NULL, Y, E, cm);
+  if (lock) vx__blas_unlock();
+  return ok && *X;
+}
 
 /* pc->Xd = the solve `sys` (CHOLMOD_L or CHOLMOD_Lt) of pc->Bd with the
- * base factor, under the lock; 1 on success. */
+ * base factor; 1 on success. */
 static int vx__pc_solve2(vx_precond *pc, cholmod_common *cm, int sys)
 {
-  int ok, lock = pc->L->is_super; /* (simplicial solves call no BLAS) */
-  if (lock) vx__blas_lock();
-  ok = cholmod_solve2(sys, pc->L, pc->Bd, NULL, &pc->Xd, NULL, &pc->Yd, &pc->Ed, cm);
-  if (lock) vx__blas_unlock();
-  return ok && pc->Xd;
+  return vx__chol_solve(sys, pc->L, pc->Bd, &pc->Xd, &pc->Yd, &pc->Ed, cm);
 }
 
 static void vx__pc_free_rows(vx_precond *pc)

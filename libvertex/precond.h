@@ -29,10 +29,12 @@
 #include "energy.h"
 #include "io_internal.h"
 
-/* Serialize a CHOLMOD factorization or solve against those of other
- * threads: the BLAS beneath may not be thread-safe (precond.c). */
-void vx__blas_lock(void);
-void vx__blas_unlock(void);
+/* cholmod_factorize_p (no fset) and cholmod_solve2 (no Bset; 1 on success
+ * with *X set), serialized against those of other threads when L is
+ * supernodal: the BLAS beneath may not be thread-safe (precond.c). */
+int vx__chol_factorize(cholmod_sparse *A, double beta[2], cholmod_factor *L, cholmod_common *cm);
+int vx__chol_solve(int sys, cholmod_factor *L, cholmod_dense *B, cholmod_dense **X,
+                   cholmod_dense **Y, cholmod_dense **E, cholmod_common *cm);
 
 /* VX_ERR_NOMEM with "out of memory for the preconditioner (what)". */
 vx_status vx__pc_nomem(const char *what);

@@ -669,13 +669,13 @@ static vx_status vx__local_relax_patches(vx_protocol *p)
 static vx_status vx__local_substep(vx_protocol *p)
 {
   vx_status st;
-  int round, moved;
+  int round;
   vx_relax_stats pred;
   memset(&pred, 0, sizeof pred);
   {
     /* the far field: one inexact Newton step (vx__solver_predict) */
     double t0 = vx__now();
-    st = vx__solver_predict(p->solver, p->net, &moved, &pred);
+    st = vx__solver_predict(p->solver, p->net, &pred);
     pred.seconds = vx__now() - t0;
     p->t_solver += pred.seconds;
     if (st != VX_OK) return st;

@@ -23,13 +23,12 @@
 #define VX_NEWTON_PREDICT_PCG 10
 #define VX_NEWTON_PREDICT_ETA 0.1
 
-vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax_stats *rs)
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, vx_relax_stats *rs)
 {
   size_t n = 2 * net->nv, nv = net->nv, i;
-  double *g, *p, *x = net->pos, *x0, alpha, lmean, pmax = 0, sigma = 0;
+  double *g, *p, *x = net->pos, *x0, alpha, sigma;
   int k, rebuild = 0, positive = 0, pd;
   vx_status st;
-  *moved = 0;
   if (n == 0 || !s->opt.lagged_factor) return VX_OK;
   if ((st = vx__solver_work(s, nv)) != VX_OK) return st;
   g = s->g; /* (the work vectors exist from here) */
@@ -47,8 +46,7 @@ vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax
     vx__hessian_assemble(net, &s->pat, s->A->x, g, 0);
     rs->seconds_assembly += vx__now() - t0;
   }
-  for (i = 0; i < n; i++) sigma += ((const double *)s->A->x)[s->pat.diag_slot[i]];
-  sigma = VX_NEWTON_SIGMA_MIN * (sigma != 0 ? fabs(sigma) / (double)n : 1); /* the floor shift */
+  sigma = VX_NEWTON_SIGMA_MIN * vx__newton_mean_diag(s); /* the floor shift */
   if (s->pc.valid) {
     double t0 = vx__now();
     st = vx__pc_sync(&s->pc, &s->cm, net, &s->pat, s->A->x, s->pat_hash, &rebuild);
@@ -72,23 +70,15 @@ vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax
                       rs, &st);
   if (pd < 0) return st;
   vx__remove_mean(nv, p);
-  lmean = vx__mean_bond(net);
-  for (i = 0; i < nv; i++) {
-    double d = sqrt(p[2 * i] * p[2 * i] + p[2 * i + 1] * p[2 * i + 1]);
-    if (d > pmax) pmax = d;
-  }
-  alpha = pmax > VX_NEWTON_STEP_CAP * lmean ? VX_NEWTON_STEP_CAP * lmean / pmax : 1;
+  /* the global iterations' step cap */
+  alpha = vx__step_cap(net, p, VX_NEWTON_STEP_CAP, vx__mean_bond(net), s->opt.stop_bond_length);
   memcpy(x0, x, n * sizeof(double));
   for (k = 0; k < VX_NEWTON_PREDICT_HALVINGS; k++, alpha *= 0.5) {
     for (i = 0; i < n; i++) x[i] = x0[i] + alpha * p[i];
     vx__energy_checked(net, &positive);
     if (positive) break;
   }
-  if (!positive) {
-    memcpy(x, x0, n * sizeof(double));
-    return VX_OK;
-  }
-  *moved = 1;
+  if (!positive) memcpy(x, x0, n * sizeof(double)); /* every halving inverts a cell: no step */
   return VX_OK;
 }
 

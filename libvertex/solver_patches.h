@@ -23,9 +23,8 @@ vx_status vx__solver_relax_patches(vx_solver *s, vx_network *net, const int *see
  * anew when it cannot represent the network), capped and halved until no
  * cell inverts; nothing when lagged factors are off or the Hessian is not
  * positive definite. For the steps between global force balances: the far
- * field follows the tension, box and topology changes. *moved = 1 if the
- * positions changed; the work (factorizations, analyses, CG iterations,
+ * field follows the tension, box and topology changes. The work (factorizations, analyses, CG iterations,
  * seconds) is added to *stats. */
-vx_status vx__solver_predict(vx_solver *s, vx_network *net, int *moved, vx_relax_stats *stats);
+vx_status vx__solver_predict(vx_solver *s, vx_network *net, vx_relax_stats *stats);
 
 #endif
