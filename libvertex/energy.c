@@ -205,17 +205,27 @@ void vx__hessian_pattern_free(vx_hessian_pattern *p)
 }
 
 
-/* Slot of entry (i, j), i <= j, by binary search in column j. */
-static int vx__find_slot(const vx_hessian_pattern *p, int i, int j)
+/* where[i] = slot of entry (i, j) for the rows i of column j (set), or
+ * back to -1 (clear): the slot lookup of one column, in place of a binary
+ * search per entry (the pattern was rebuilt after every topology change,
+ * and the searches were most of its cost). */
+static void vx__column_map(const vx_hessian_pattern *p, int j, int *where, int set)
 {
-  int lo = p->colptr[j], hi = p->colptr[j + 1] - 1;
-  while (lo <= hi) {
-    int mid = (lo + hi) / 2;
-    if (p->rowind[mid] == i) return mid;
-    if (p->rowind[mid] < i) lo = mid + 1;
-    else hi = mid - 1;
+  int k;
+  for (k = p->colptr[j]; k < p->colptr[j + 1]; k++) where[p->rowind[k]] = set ? k : -1;
+}
+
+/* The slots of entries (dof[a], dof[b]) of an m x m block, row-major,
+ * -1 where dof[a] > dof[b] (the lower triangle is not stored). */
+static void vx__block_slots(const vx_hessian_pattern *p, const int *dof, size_t m, int *where,
+                            int *out)
+{
+  size_t a, b;
+  for (b = 0; b < m; b++) {
+    vx__column_map(p, dof[b], where, 1);
+    for (a = 0; a < m; a++) out[a * m + b] = dof[a] <= dof[b] ? where[dof[a]] : -1;
+    vx__column_map(p, dof[b], where, 0);
   }
-  return -1;
 }
 
 /* For every vertex w the vertices u < w that share a cell with it,
@@ -272,35 +282,32 @@ static vx_status vx__pattern_neighbours(const vx_network *net, int *list, int *c
 
 /* The slots of the diagonal, of each cell's dense block (local dof
  * a = 2 i + x, row-major (2n)^2) and of each bond's 4 x 4 block in the
- * pattern p (its colptr and rowind complete); verts: room for max_sides. */
-static void vx__pattern_slots(const vx_network *net, vx_hessian_pattern *p, int *verts)
+ * pattern p (its colptr and rowind complete, rows sorted in each column);
+ * verts: room for max_sides, dof for 2 max_sides (and 4), where for ndof
+ * entries of -1 (left so). */
+static void vx__pattern_slots(const vx_network *net, vx_hessian_pattern *p, int *verts, int *dof,
+                              int *where)
 {
   size_t nv = net->nv, c, k;
-  for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = vx__find_slot(p, (int)k, (int)k);
+  /* the diagonal is the last (largest) row of its upper column */
+  for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = p->colptr[k + 1] - 1;
   {
     size_t off = 0;
     for (c = 0; c < net->nc; c++) {
-      size_t n = vx__cell_polygon(net, c, verts, NULL), a, bb;
+      size_t n = vx__cell_polygon(net, c, verts, NULL), a;
+      for (a = 0; a < 2 * n; a++) dof[a] = 2 * verts[a / 2] + (int)(a & 1);
       p->cell_slot_start[c] = off;
-      for (a = 0; a < 2 * n; a++)
-        for (bb = 0; bb < 2 * n; bb++) {
-          int gi = 2 * verts[a / 2] + (int)(a & 1), gj = 2 * verts[bb / 2] + (int)(bb & 1);
-          p->cell_slot[off + a * 2 * n + bb] = gi <= gj ? vx__find_slot(p, gi, gj) : -1;
-        }
+      vx__block_slots(p, dof, 2 * n, where, p->cell_slot + off);
       off += 4 * n * n;
     }
     p->cell_slot_start[net->nc] = off;
   }
   for (k = 0; k < net->nb; k++) {
-    int dof[4], a, bb;
     dof[0] = 2 * net->bond_v[2 * k];
     dof[1] = dof[0] + 1;
     dof[2] = 2 * net->bond_v[2 * k + 1];
     dof[3] = dof[2] + 1;
-    for (a = 0; a < 4; a++)
-      for (bb = 0; bb < 4; bb++)
-        p->bond_slot[16 * k + 4 * a + bb] =
-            dof[a] <= dof[bb] ? vx__find_slot(p, dof[a], dof[bb]) : -1;
+    vx__block_slots(p, dof, 4, where, p->bond_slot + 16 * k);
   }
 }
 
@@ -308,7 +315,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
 {
   size_t nv = net->nv, npairs = 0, c, k, nslots = 0;
   int *pairs = NULL;
-  int *verts = NULL, *cnt = NULL;
+  int *verts = NULL, *cnt = NULL, *dof = NULL, *where = NULL;
   vx_status st = VX_OK;
 
   vx__hessian_pattern_free(p);
@@ -325,6 +332,8 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
   pairs = vx__malloc_array(npairs + nv, sizeof(int));
   verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
   cnt = vx__calloc(nv + 1, sizeof(int));
+  dof = vx__malloc_array(2 * p->max_sides + 4, sizeof(int));
+  where = vx__malloc_array(2 * nv + 1, sizeof(int));
   p->colptr = vx__malloc_array(2 * nv + 1, sizeof(int));
   p->cell_slot_start = vx__malloc_array(net->nc + 1, sizeof(size_t));
   p->cell_slot = vx__malloc_array(nslots, sizeof(int));
@@ -332,7 +341,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
   p->diag_slot = vx__malloc_array(2 * nv, sizeof(int));
   p->scratch = vx__malloc_array(4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
                                 sizeof(double));
-  if (!pairs || !verts || !cnt || !p->colptr || !p->cell_slot_start || !p->cell_slot ||
+  if (!pairs || !verts || !cnt || !dof || !where || !p->colptr || !p->cell_slot_start || !p->cell_slot ||
       !p->bond_slot || !p->diag_slot || !p->scratch) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
@@ -369,13 +378,16 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
       p->rowind[c1++] = (int)(2 * w + 1);
     }
   }
-  vx__pattern_slots(net, p, verts);
+  for (k = 0; k < 2 * nv; k++) where[k] = -1;
+  vx__pattern_slots(net, p, verts, dof, where);
   p->topology_version = net->topology_version;
   p->owner = net;
 done:
   vx__free(pairs);
   vx__free(verts);
   vx__free(cnt);
+  vx__free(dof);
+  vx__free(where);
   if (st != VX_OK) vx__hessian_pattern_free(p);
   return st;
 }

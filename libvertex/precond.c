@@ -95,6 +95,8 @@ void vx__pc_free(vx_precond *pc, cholmod_common *cm)
   vx__free(pc->cap_start);
   vx__free(pc->cap_len);
   vx__free(pc->V);
+  vx__free(pc->Vnz);
+  vx__free(pc->Vnz_len);
   vx__free(pc->K);
   vx__free(pc->Klu);
   vx__free(pc->Kperm);
@@ -252,6 +254,7 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
     int *c;
     unsigned char *e;
     size_t *f, *h;
+    int *z;
     if (a) pc->slot_vid = a;
     b = vx__realloc_array(pc->slot_pos, 2 * (nslot ? nslot : 1), sizeof(double));
     if (b) pc->slot_pos = b;
@@ -265,7 +268,9 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
     if (h) pc->cap_len = h;
     g = vx__realloc_array(pc->V, (ns ? ns : 1) * VX_PRECOND_MAX_RANK, sizeof(double));
     if (g) pc->V = g;
-    if (!a || !b || !c || !e || !f || !h || !g) return vx__pc_nomem("slots");
+    z = vx__realloc_array(pc->Vnz, (ns ? ns : 1) * VX_PRECOND_MAX_RANK, sizeof(int));
+    if (z) pc->Vnz = z;
+    if (!a || !b || !c || !e || !f || !h || !g || !z) return vx__pc_nomem("slots");
   }
   /* (each once: a failure half-way leaves the others for the next call) */
   if (!pc->K) pc->K = vx__malloc_array(VX_PRECOND_MAX_RANK * VX_PRECOND_MAX_RANK, sizeof(double));
@@ -273,7 +278,9 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
     pc->Klu = vx__malloc_array(VX_PRECOND_MAX_RANK * VX_PRECOND_MAX_RANK, sizeof(double));
   if (!pc->Kperm) pc->Kperm = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(size_t));
   if (!pc->Cinv_d) pc->Cinv_d = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(double));
-  if (!pc->K || !pc->Klu || !pc->Kperm || !pc->Cinv_d) return vx__pc_nomem("capacitance matrix");
+  if (!pc->Vnz_len) pc->Vnz_len = vx__malloc_array(VX_PRECOND_MAX_RANK, sizeof(size_t));
+  if (!pc->K || !pc->Klu || !pc->Kperm || !pc->Cinv_d || !pc->Vnz_len)
+    return vx__pc_nomem("capacitance matrix");
   pc->nslot = nslot;
   pc->ns = ns;
   if ((st = vx__pc_work(pc, cm, ns)) != VX_OK) return st;
@@ -596,6 +603,20 @@ static void vx__pc_lu_solve(const vx_precond *pc, double *x)
   }
 }
 
+/* The nonzero rows of Woodbury column c. A column L^-1 P u is nonzero only
+ * on the elimination-tree ancestors of u's rows (a small part of ns), and
+ * its exact zeros add exactly nothing to a sum: the products with V run
+ * over these rows, in ascending order, bitwise as over all of them. */
+static void vx__pc_index_column(vx_precond *pc, size_t c)
+{
+  const double *v = pc->V + c * pc->ns;
+  int *nz = pc->Vnz + c * pc->ns;
+  size_t k, m = 0;
+  for (k = 0; k < pc->ns; k++)
+    if (v[k] != 0) nz[m++] = (int)k;
+  pc->Vnz_len[c] = m;
+}
+
 /* Append one capture to the log: dof d and its target row. */
 static vx_status vx__pc_log(vx_precond *pc, int d, size_t n, const int *col, const double *val)
 {
@@ -670,16 +691,19 @@ static vx_status vx__pc_capture(vx_precond *pc, cholmod_common *cm, size_t d, si
   pc->wr[d] = 1;
   if ((st = vx__pc_lsolve(pc, cm, pc->wr, v1)) != VX_OK) return st;
   if ((st = vx__pc_lsolve(pc, cm, a, v2)) != VX_OK) return st;
+  vx__pc_index_column(pc, c0);
+  vx__pc_index_column(pc, c0 + 1);
   pc->r += 2;
   pc->Cinv_d[c0 / 2] = add;
   /* K = C^-1 + V' V: the two new rows and columns */
   for (c = 0; c < pc->r; c++) {
     const double *vc = pc->V + c * pc->ns;
+    const int *nz = pc->Vnz + c * pc->ns;
     double s1 = 0, s2 = 0;
-    size_t k;
-    for (k = 0; k < pc->ns; k++) {
-      s1 += v1[k] * vc[k];
-      s2 += v2[k] * vc[k];
+    size_t k, m = pc->Vnz_len[c];
+    for (k = 0; k < m; k++) {
+      s1 += v1[nz[k]] * vc[nz[k]];
+      s2 += v2[nz[k]] * vc[nz[k]];
     }
     pc->K[c0 * ld + c] = pc->K[c * ld + c0] = s1;
     pc->K[(c0 + 1) * ld + c] = pc->K[c * ld + c0 + 1] = s2;
@@ -854,15 +878,19 @@ vx_status vx__pc_apply(vx_precond *pc, cholmod_common *cm, const double *in, dou
     /* y -= V K^-1 V' y */
     for (c = 0; c < pc->r; c++) {
       const double *vc = pc->V + c * ns;
+      const int *nz = pc->Vnz + c * ns;
+      size_t m = pc->Vnz_len[c];
       double s = 0;
-      for (k = 0; k < ns; k++) s += vc[k] * y[k];
+      for (k = 0; k < m; k++) s += vc[nz[k]] * y[nz[k]];
       w[c] = s;
     }
     vx__pc_lu_solve(pc, w);
     for (c = 0; c < pc->r; c++) {
       const double *vc = pc->V + c * ns;
+      const int *nz = pc->Vnz + c * ns;
+      size_t m = pc->Vnz_len[c];
       double s = w[c];
-      for (k = 0; k < ns; k++) y[k] -= vc[k] * s;
+      for (k = 0; k < m; k++) y[nz[k]] -= vc[nz[k]] * s;
     }
   }
   memcpy(b, y, ns * sizeof(double));

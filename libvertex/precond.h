@@ -92,6 +92,8 @@ typedef struct vx_precond {
   /* Woodbury factors */
   size_t r;              /* columns of U (2 per captured dof) */
   double *V;             /* ns x VX_PRECOND_MAX_RANK, column-major */
+  int *Vnz;              /* per column its nonzero rows, ascending (same layout as V) */
+  size_t *Vnz_len;       /* VX_PRECOND_MAX_RANK: their number */
   double *K, *Klu;       /* r x r (leading dimension VX_PRECOND_MAX_RANK) */
   size_t *Kperm;
   double *Cinv_d;        /* a_dd of each captured pair (r / 2) */
