@@ -176,7 +176,7 @@ static vx_status vx__checkpoint_parse_options(vx_reader *r, long version, vx_pro
       (st = vx__read_int(r, "topology flag", 0, 1, &o->topology)) != VX_OK ||
       (st = vx__read_int(r, "record interval", 1, INT_MAX, &o->record_interval)) != VX_OK ||
       (st = vx__read_int(r, "max substep depth", 0, 20, &o->max_substep_depth)) != VX_OK ||
-      (st = vx__read_int(r, "max topology rounds", 1, INT_MAX, &o->max_topology_rounds)) !=
+      (st = vx__read_int(r, "max topology rounds", 0, INT_MAX, &o->max_topology_rounds)) !=
           VX_OK)
     return st;
   o->seed = (unsigned long)seed;
