@@ -5,7 +5,7 @@ project('libvertex', 'c',
   default_options: ['c_std=c11', 'warning_level=3', 'buildtype=debugoptimized'])
 
 # API version lives in include/vertex/version.h; SOVERSION moves only on ABI breaks.
-vx_soversion = '0'
+vx_soversion = '1'
 
 cc = meson.get_compiler('c')
 m_dep = cc.find_library('m', required: false)

@@ -83,6 +83,7 @@ int main(int argc, char **argv)
   vx_network *net;
   vx_protocol *p;
   vx_protocol_options o;
+  vx_solver_options so;
   vx_event_counts c;
   totals tot;
   vx_status st;
@@ -119,17 +120,19 @@ int main(int argc, char **argv)
   else snprintf(size, sizeof size, "%dx%d", n, n);
   if (paper) vx_protocol_options_init_paper(&o);
   else vx_protocol_options_init(&o);
+  vx_solver_options_init(&so);
+  o.solver = &so;
   o.seed = seed;
   /* no STEP_END notifications (the observer reads the solver statistics) */
   o.record_interval = 1 << 30;
   if (global > 0) o.global_interval = global;
-  o.solver.lagged_factor = lagged;
-  o.solver.reuse_ordering = reuse;
-  o.solver.ordering = ordering;
-  if (tol > 0) o.solver.force_tolerance = tol;
+  so.lagged_factor = lagged;
+  so.reuse_ordering = reuse;
+  so.ordering = ordering;
+  if (tol > 0) so.force_tolerance = tol;
   o.delta_lambda = noise;
   o.topology = !frozen;
-  if (pcg >= 0) o.solver.max_pcg_iterations = pcg;
+  if (pcg >= 0) so.max_pcg_iterations = pcg;
   if (vx_protocol_create(&p, net, &o) != VX_OK) {
     fprintf(stderr, "%s\n", vx_last_error());
     return 1;
@@ -163,7 +166,7 @@ int main(int argc, char **argv)
          vx_version(), size, noise, frozen ? " (topology frozen)" : "", o.dt, tau, shear, seed,
          lagged,
          ordering == VX_ORDERING_METIS ? "METIS" : "AMD", reuse ? " (reused)" : "",
-         o.solver.force_tolerance);
+         so.force_tolerance);
   /* the split below is of the measured window only (the warm-up's time
    * is in the protocol's timers already) */
   vx_protocol_timing(p, &tt0, &tb0, &ts0, &tp0, &to0);

@@ -209,7 +209,7 @@ int main(int argc, char **argv)
     vx_network *net = bal ? (ou ? ou_step(bal, noise, seed) : moved(bal, seed))
                           : make(n, noise, seed);
     const vx_network *w = warm ? bal : NULL;
-    vx_relax_stats st, best;
+    vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)}, best = st;
     double tmeth[5];
     static const vx_method meth[5] = {VX_METHOD_NEWTON, VX_METHOD_FIRE, VX_METHOD_FIRE2,
                                       VX_METHOD_BFGS, VX_METHOD_CG};
@@ -256,7 +256,7 @@ int main(int argc, char **argv)
         vx_solver_options o;
         vx_solver *s;
         vx_network *c;
-        vx_relax_stats s1, s2;
+        vx_relax_stats s1 = {.struct_size = sizeof(vx_relax_stats)}, s2 = s1;
         vx_solver_options_init(&o);
         o.ordering = ords[j / 2];
         o.reuse_ordering = j % 2;

@@ -170,7 +170,7 @@ int main(int argc, char **argv)
   vx_network *net = NULL;
   vx_polygon_options po;
   vx_tensor box;
-  vx_relax_stats stats;
+  vx_relax_stats stats = {.struct_size = sizeof(vx_relax_stats)};
   vx_status st;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--network") && i + 1 < argc) netout = argv[++i];

@@ -85,7 +85,7 @@ static int run_panel(fig_task *task, const fig_args *a, void *vctx)
   const fig1_ctx *c = vctx;
   vx_protocol *p = NULL;
   vx_network *net = NULL;
-  vx_observables o;
+  vx_observables o = {.struct_size = sizeof(vx_observables)};
   vx_event_counts counts;
   progress_ctx pc;
   double *r = task->result, xy[2 * FIG1_MAX_SIDES];

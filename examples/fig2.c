@@ -60,7 +60,7 @@ typedef struct {
 static int trial(scene *sc, const vx_network *start, double lam, vx_network **out, double *len)
 {
   vx_network *t = NULL;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   vx_status st;
   *out = NULL;
   if ((st = vx_network_clone(&t, start)) != VX_OK ||

@@ -75,32 +75,35 @@
 typedef struct {
   const char *name;                     /* file-name safe, used in --variants */
   const char *what;                     /* one line for --list and the TSV header */
-  void (*edit)(vx_protocol_options *o); /* NULL: no change (library defaults) */
+  /* NULL: no change (library defaults); so is the struct o->solver points at */
+  void (*edit)(vx_protocol_options *o, vx_solver_options *so);
 } variant;
 
 /* The paper's method, set explicitly so that it stays the paper's when the
  * library defaults change. When vx_protocol_options_init_paper() exists
  * (issue 18, item 6), call it here instead, then re-apply the scene: it is
  * the one place that defines "the paper's method" for this chart. */
-static void v_reference(vx_protocol_options *o)
+static void v_reference(vx_protocol_options *o, vx_solver_options *so)
 {
   vx_protocol_options p;
+  vx_solver_options ps;
   vx_protocol_options_init_paper(&p);
+  vx_solver_options_init(&ps);
   o->dt = p.dt;
-  o->solver.force_tolerance = p.solver.force_tolerance;
+  so->force_tolerance = p.solver ? p.solver->force_tolerance : ps.force_tolerance;
   o->global_interval = p.global_interval;
 }
 #define V_DT(tag, value)                                                                           \
-  static void v_dt##tag(vx_protocol_options *o)                                                    \
+  static void v_dt##tag(vx_protocol_options *o, vx_solver_options *so)                             \
   {                                                                                                \
-    v_reference(o);                                                                                \
+    v_reference(o, so);                                                                            \
     o->dt = value;                                                                                 \
   }
 #define V_TOL(tag, value)                                                                          \
-  static void v_tol##tag(vx_protocol_options *o)                                                   \
+  static void v_tol##tag(vx_protocol_options *o, vx_solver_options *so)                            \
   {                                                                                                \
-    v_reference(o);                                                                                \
-    o->solver.force_tolerance = value;                                                             \
+    v_reference(o, so);                                                                            \
+    so->force_tolerance = value;                                                                   \
   }
 V_DT(0025, 0.0025)
 V_DT(005, 0.005)
@@ -113,11 +116,11 @@ V_TOL(4, 1e-4)
 /* the whole network balanced every K steps (issue 18), the steps between
  * relax only the patches around short bonds and small cells */
 #define V_GLOBAL(K, tol, tag)                                                                      \
-  static void v_global##K##tag(vx_protocol_options *o)                                            \
+  static void v_global##K##tag(vx_protocol_options *o, vx_solver_options *so)                     \
   {                                                                                                \
-    v_reference(o);                                                                                \
+    v_reference(o, so);                                                                            \
     o->global_interval = K;                                                                        \
-    o->solver.force_tolerance = tol;                                                               \
+    so->force_tolerance = tol;                                                                     \
   }
 V_GLOBAL(2, 1e-6, _tol6)
 V_GLOBAL(5, 1e-6, _tol6)
@@ -299,26 +302,36 @@ static void format_duration(char *buf, size_t size, double s)
 }
 
 /* The scene and a variant's options. */
-static void variant_options(const config *c, const variant *v, vx_protocol_options *o)
+/* The scene and a variant's options; o->solver points at *so, which must
+ * outlive o's use. */
+static void variant_options(const config *c, const variant *v, vx_protocol_options *o,
+                            vx_solver_options *so)
 {
   vx_protocol_options_init(o);
+  vx_solver_options_init(so);
+  o->solver = so;
   o->delta_lambda = c->dl;
   o->topology = 1;
-  if (v->edit) v->edit(o);
+  if (v->edit) v->edit(o, so);
 }
 
 /* What a result depends on besides the key: the options that a variant
  * edits, so that editing a variant's function recomputes its runs. */
 static void options_summary(const vx_protocol_options *o, char *buf, size_t size)
 {
+  vx_topology_options t;
+  vx_solver_options so;
+  vx_topology_options_init(&t);
+  vx_solver_options_init(&so);
+  if (o->topo) t = *o->topo;
+  if (o->solver) so = *o->solver;
   snprintf(buf, size,
            "dt=%.17g,tol=%.17g,method=%d,lagged=%d,pcg=%d,ord=%d,reuse=%d,saddle=%d,maxit=%d,"
            "depth=%d,rounds=%d,dyn=%d,lt1=%.17g,lnew=%.17g,amin=%.17g,tau=%.17g,K=%d,lb=%.17g,"
            "la=%.17g,stat=%d",
-           o->dt, o->solver.force_tolerance, (int)o->solver.method, o->solver.lagged_factor,
-           o->solver.max_pcg_iterations, (int)o->solver.ordering, o->solver.reuse_ordering,
-           o->solver.saddle_check, o->solver.max_iterations, o->max_substep_depth,
-           o->max_topology_rounds, (int)o->dynamics, o->topo.l_t1, o->topo.l_new, o->topo.a_min,
+           o->dt, so.force_tolerance, (int)so.method, so.lagged_factor, so.max_pcg_iterations,
+           (int)so.ordering, so.reuse_ordering, so.saddle_check, so.max_iterations,
+           o->max_substep_depth, o->max_topology_rounds, (int)o->dynamics, t.l_t1, t.l_new, t.a_min,
            o->tau, o->global_interval, o->local_bond_length, o->local_cell_area,
            o->stationary_tensions);
 }
@@ -444,8 +457,9 @@ static int prepared_network(const config *c, unsigned long seed, vx_network **ou
   if (prep_path(c, seed, path, sizeof path) != 0) return -1;
   if (access(path, R_OK) != 0) {
     vx_protocol_options o;
+    vx_solver_options o_solver; /* o.solver */
     double t0 = fig_now(), c0 = cpu_now(), last = t0;
-    variant_options(c, &variants[0], &o);
+    variant_options(c, &variants[0], &o, &o_solver);
     o.seed = seed;
     if (vx_network_create_hexagonal(&net, c->n, c->n, NULL) != VX_OK)
       return lib_fail("vx_network_create_hexagonal");
@@ -582,6 +596,7 @@ static int run_one(const config *c, const variant *v, int box, unsigned long see
   vx_protocol *p = NULL;
   vx_analyser *an = NULL;
   vx_protocol_options o;
+  vx_solver_options o_solver; /* o.solver */
   vx_event_counts e0, e1;
   work w;
   int ns = c->nblocks * c->samples_per_block, k, j, rc = -1;
@@ -590,7 +605,7 @@ static int run_one(const config *c, const variant *v, int box, unsigned long see
   for (k = 0; k < result_size(c); k++) r[k] = NAN;
   r[R_FAILED] = 0;
   if (prepared_network(c, seed, &net) != 0) return -1;
-  variant_options(c, v, &o);
+  variant_options(c, v, &o, &o_solver);
   o.seed = run_seed(v->name, seed, box);
   r[R_SEED] = (double)o.seed;
   memset(&w, 0, sizeof w);
@@ -731,8 +746,9 @@ static int run_part(config *c)
     for (vi = 0; vi < c->nsel; vi++)
       for (box = 0; box < NBOX; box++) {
         vx_protocol_options o;
+        vx_solver_options o_solver; /* o.solver */
         const variant *v = &variants[c->sel[vi]];
-        variant_options(c, v, &o);
+        variant_options(c, v, &o, &o_solver);
         options_summary(&o, opts, sizeof opts);
         run_key(c, v, box, key, sizeof key);
         total++;
@@ -745,9 +761,10 @@ static int run_part(config *c)
     for (vi = 0; vi < c->nsel; vi++)
       for (box = 0; box < NBOX; box++) {
         vx_protocol_options o;
+        vx_solver_options o_solver; /* o.solver */
         const variant *v = &variants[c->sel[vi]];
         unsigned long seed = c->a.seed + (unsigned long)ri;
-        variant_options(c, v, &o);
+        variant_options(c, v, &o, &o_solver);
         options_summary(&o, opts, sizeof opts);
         run_key(c, v, box, key, sizeof key);
         if (!c->a.fresh && load_result(c, key, seed, opts, nres, row, 1)) continue;
@@ -808,8 +825,9 @@ static int collect(const config *c, double *all)
   for (vi = 0; vi < c->nsel; vi++)
     for (box = 0; box < NBOX; box++) {
       vx_protocol_options o;
+      vx_solver_options o_solver; /* o.solver */
       const variant *v = &variants[c->sel[vi]];
-      variant_options(c, v, &o);
+      variant_options(c, v, &o, &o_solver);
       options_summary(&o, opts, sizeof opts);
       run_key(c, v, box, key, sizeof key);
       for (ri = 0; ri < c->a.realizations; ri++) {
@@ -936,16 +954,17 @@ static int write_dt_limit(const config *c, const summary *sum)
 {
   char ref_opts[1024], opts[1024];
   vx_protocol_options o;
+  vx_solver_options o_solver; /* o.solver */
   double dt[NVAR], dt_ref, x[NVAR], y[NVAR], sd[NVAR];
   int fam[NVAR], nfam = 0, ndistinct = 0, vi, box, j, k, range;
   fig_tsv *t;
   FILE *f;
-  variant_options(c, &variants[c->sel[0]], &o);
+  variant_options(c, &variants[c->sel[0]], &o, &o_solver);
   dt_ref = o.dt;
   options_summary(&o, ref_opts, sizeof ref_opts);
   for (vi = 0; vi < c->nsel; vi++) {
     int dup = 0;
-    variant_options(c, &variants[c->sel[vi]], &o);
+    variant_options(c, &variants[c->sel[vi]], &o, &o_solver);
     options_summary(&o, opts, sizeof opts);
     if (strcmp(strchr(opts, ','), strchr(ref_opts, ',')) != 0) continue;
     for (k = 0; k < nfam; k++)
@@ -1077,11 +1096,12 @@ static int write_outputs(const config *c, const double *all)
     for (box = 0; box < NBOX; box++) {
       const summary *s = &sum[vi * NBOX + box], *r0 = &sum[box];
       vx_protocol_options o;
+      vx_solver_options o_solver; /* o.solver */
       if (!f) break;
-      variant_options(c, &variants[c->sel[vi]], &o);
+      variant_options(c, &variants[c->sel[vi]], &o, &o_solver);
       fprintf(f, "%s\t%s", variants[c->sel[vi]].name, box_name[box]);
       put(f, o.dt, "%g");
-      put(f, o.solver.force_tolerance, "%g");
+      put(f, o_solver.force_tolerance, "%g");
       fprintf(f, "\t%d\t%d", s->n_runs, s->n_failed);
       put(f, s->tau, "%.6g");
       put(f, s->cpu / s->tau, "%.5g");

@@ -23,9 +23,10 @@ static int run_variant(const char *ckpt, const proto_scale *ps, const variant *v
   vx_protocol *p, *pre;
   vx_network *net;
   vx_protocol_options o;
+  vx_solver_options so;
   vx_analyser *an;
   vx_nematic qn;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   vx_event_counts ec;
   int ns = (int)lround(ps->shear / ps->sample) + 1, k;
   long every = lround(ps->sample / v->dt);
@@ -34,11 +35,13 @@ static int run_variant(const char *ckpt, const proto_scale *ps, const variant *v
   if (vx_protocol_load(&pre, &net, ckpt) != VX_OK) return speed_fail("vx_protocol_load");
   vx_protocol_destroy(pre);
   vx_protocol_options_init(&o);
+  vx_solver_options_init(&so);
+  o.solver = &so;
   o.dt = v->dt;
   o.delta_lambda = 0;
   o.seed = 1;
   o.dynamics = v->dyn;
-  if (v->tol > 0) o.solver.force_tolerance = v->tol;
+  if (v->tol > 0) so.force_tolerance = v->tol;
   if (v->dyn == VX_DYNAMICS_OVERDAMPED) {
     o.friction = v->friction;
     o.integrator_dt = v->h_over_xi * v->friction;

@@ -108,7 +108,7 @@ int speed_run_relax(const fig_args *a, const relax_scale *rs, relax_result *res,
     int n = rs->sizes[k], large = k == rs->nsizes - 1 && rs->nsizes > 1;
     unsigned long long sd = a->seed + 1000u * (unsigned)n;
     vx_network *start = NULL, *ref = NULL, *bal = NULL;
-    vx_relax_stats st;
+    vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
     vx_status status = VX_ERR_NOT_CONVERGED;
     double W_ref, cpu;
     /* reference minimum: 1e-13, at the round-off floor of W ~ 4e3 on 10^4
@@ -164,7 +164,7 @@ int speed_run_relax(const fig_args *a, const relax_scale *rs, relax_result *res,
          * machine the minimum is the least disturbed measurement */
         for (rep = 1; rep < rs->repeat && n <= 30; rep++) {
           vx_network *again;
-          vx_relax_stats st2;
+          vx_relax_stats st2 = {.struct_size = sizeof(vx_relax_stats)};
           vx_status status2;
           double c2;
           double s2 = relax_once(start, speed_methods[m], speed_tols[j], cap, &again, &st2, &status2, &c2);

@@ -10,37 +10,148 @@
 #include <string.h>
 
 #define VX_CHECKPOINT_MAGIC "libvertex-checkpoint"
-/* format 2 adds the "dynamics" line; format 1 files (without it) load with
- * the quasistatic defaults. Format 3 adds the solver's stop_bond_length
- * (formats 1-2 load with 0: the protocol's default, l_t1), stores
- * delta_lambda once (the "noise" line keeps the resolved lambda0 only) and
- * stores the solver's preconditioner ("precond") instead of the matrix of
- * its factor ("factor") and the "local" line (global_interval and the
- * local relaxation thresholds). */
-#define VX_CHECKPOINT_FORMAT 3
+/* Format 4 (0.3) writes every scalar of the state and the options as one
+ * "key = value" line from the field table below, which the reader uses
+ * too (a field added to the table is written and read; a file that lacks
+ * one is refused), then the generator, the solver's state, the pending
+ * merges and the network as format 3. Formats 1-3 had positional lines,
+ * read through the same table (the `line` of each field, in table
+ * order): format 2 added the "dynamics" line (format 1 loads with the
+ * quasistatic defaults); format 3 the solver's stop_bond_length (formats
+ * 1-2 load with 0: the protocol's default, l_t1), delta_lambda once (the
+ * "noise" line kept the resolved lambda0 only), the preconditioner
+ * ("precond") instead of the matrix of the factor ("factor") and the
+ * "local" line. */
+#define VX_CHECKPOINT_FORMAT 4
 #define VX_RNG_NAME "mt19937"
 
-static void vx__topology_options_print(FILE *f, const vx_topology_options *t)
+/* What a checkpoint's scalars are read into and written from. */
+typedef struct vx__cp_record {
+  vx_protocol *p; /* time, box, resolved lambda0, counts */
+  vx_protocol_options *o;
+  vx_topology_options *to;
+  vx_solver_options *so;
+  double noise_dl; /* formats 1-2: the "noise" line's copy of delta_lambda */
+} vx__cp_record;
+
+typedef enum { VX__CP_P, VX__CP_O, VX__CP_TO, VX__CP_SO, VX__CP_REC } vx__cp_base;
+typedef enum {
+  VX__CP_DOUBLE, /* finite */
+  VX__CP_NAN,    /* finite or NaN */
+  VX__CP_INT,    /* int or enum, in [lo, hi] */
+  VX__CP_LONG,   /* long in [lo, hi] */
+  VX__CP_ULONG,  /* unsigned long in [0, hi] */
+  VX__CP_SIZE    /* size_t in [0, LONG_MAX] */
+} vx__cp_type;
+
+typedef struct vx__cp_field {
+  const char *key;  /* format 4: "key = value" (also the name in messages) */
+  const char *line; /* formats 1-3: the positional line it is on */
+  vx__cp_base base;
+  size_t offset;
+  vx__cp_type type;
+  long lo, hi;
+  int since, until; /* the formats that have it: since <= v, and v < until (0: all) */
+} vx__cp_field;
+
+#define P_(f) VX__CP_P, offsetof(vx_protocol, f)
+#define O_(f) VX__CP_O, offsetof(vx_protocol_options, f)
+#define TO_(f) VX__CP_TO, offsetof(vx_topology_options, f)
+#define SO_(f) VX__CP_SO, offsetof(vx_solver_options, f)
+
+/* Every scalar of a checkpoint, once. The order is that of the lines and
+ * positions of formats 1-3, which must not change; a new field goes at
+ * the end with since = its format. Observers and schedules are not
+ * saved (docs/protocol.md). */
+static const vx__cp_field vx__cp_fields[] = {
+    {"time", "time", P_(time), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"time_origin", "time", P_(t_origin), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"step", "time", P_(step), VX__CP_LONG, 0, LONG_MAX, 1, 0},
+    {"box_mode", "boxmode", P_(mode), VX__CP_INT, 0, INT_MAX, 1, 0},
+    {"rate", "boxmode", P_(rate), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"lx0", "boxmode", P_(lx0), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"ly0", "boxmode", P_(ly0), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"rho", "boxmode", P_(rho), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"gamma", "boxmode", P_(gamma), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"resolved_lambda0", "noise", P_(lambda0), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"noise_delta_lambda", "noise", VX__CP_REC, offsetof(vx__cp_record, noise_dl), VX__CP_DOUBLE,
+     0, 0, 1, 3},
+    {"dt", "options", O_(dt), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"tau", "options", O_(tau), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"delta_lambda", "options", O_(delta_lambda), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"lambda0", "options", O_(lambda0), VX__CP_NAN, 0, 0, 1, 0},
+    {"seed", "options", O_(seed), VX__CP_ULONG, 0, LONG_MAX, 1, 0},
+    {"topology", "options", O_(topology), VX__CP_INT, 0, 1, 1, 0},
+    {"record_interval", "options", O_(record_interval), VX__CP_INT, 1, INT_MAX, 1, 0},
+    {"max_substep_depth", "options", O_(max_substep_depth), VX__CP_INT, 0, 20, 1, 0},
+    {"max_topology_rounds", "options", O_(max_topology_rounds), VX__CP_INT, 1, INT_MAX, 1, 0},
+    {"topo.l_t1", "topology", TO_(l_t1), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"topo.l_new", "topology", TO_(l_new), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"topo.a_min", "topology", TO_(a_min), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"topo.constant_cell_number", "topology", TO_(constant_cell_number), VX__CP_INT, 0, 1, 1, 0},
+    {"topo.lambda0", "topology", TO_(lambda0), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"topo.delta_lambda", "topology", TO_(delta_lambda), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"solver.method", "solver", SO_(method), VX__CP_INT, 0, 4, 1, 0},
+    {"solver.force_tolerance", "solver", SO_(force_tolerance), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"solver.max_iterations", "solver", SO_(max_iterations), VX__CP_INT, 0, INT_MAX, 1, 0},
+    {"solver.ordering", "solver", SO_(ordering), VX__CP_INT, 0, 3, 1, 0},
+    {"solver.reuse_ordering", "solver", SO_(reuse_ordering), VX__CP_INT, 0, 1, 1, 0},
+    {"solver.saddle_check", "solver", SO_(saddle_check), VX__CP_INT, 0, 2, 1, 0},
+    {"solver.fire_dt", "solver", SO_(fire_dt), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"solver.fire_dt_max", "solver", SO_(fire_dt_max), VX__CP_DOUBLE, 0, 0, 1, 0},
+    {"solver.lagged_factor", "solver", SO_(lagged_factor), VX__CP_INT, 0, 1, 1, 0},
+    {"solver.max_pcg_iterations", "solver", SO_(max_pcg_iterations), VX__CP_INT, 0, INT_MAX, 1,
+     0},
+    {"solver.stop_bond_length", "solver", SO_(stop_bond_length), VX__CP_DOUBLE, 0, 0, 3, 0},
+    {"dynamics", "dynamics", O_(dynamics), VX__CP_INT, 0, 1, 2, 0},
+    {"friction", "dynamics", O_(friction), VX__CP_DOUBLE, 0, 0, 2, 0},
+    {"integrator_dt", "dynamics", O_(integrator_dt), VX__CP_DOUBLE, 0, 0, 2, 0},
+    {"global_interval", "local", O_(global_interval), VX__CP_INT, 1, INT_MAX, 3, 0},
+    {"local_bond_length", "local", O_(local_bond_length), VX__CP_DOUBLE, 0, 0, 3, 0},
+    {"local_cell_area", "local", O_(local_cell_area), VX__CP_DOUBLE, 0, 0, 3, 0},
+    {"stationary_tensions", "local", O_(stationary_tensions), VX__CP_INT, 0, 1, 3, 0},
+    {"counts.t1", "counts", P_(counts.t1), VX__CP_SIZE, 0, 0, 1, 0},
+    {"counts.t1_reverted", "counts", P_(counts.t1_reverted), VX__CP_SIZE, 0, 0, 1, 0},
+    {"counts.extrusions", "counts", P_(counts.extrusions), VX__CP_SIZE, 0, 0, 1, 0},
+    {"counts.divisions", "counts", P_(counts.divisions), VX__CP_SIZE, 0, 0, 1, 0},
+    {"counts.merges", "counts", P_(counts.merges), VX__CP_SIZE, 0, 0, 1, 0},
+    {"counts.splits", "counts", P_(counts.splits), VX__CP_SIZE, 0, 0, 1, 0},
+};
+#define VX_CP_NFIELDS (sizeof vx__cp_fields / sizeof vx__cp_fields[0])
+
+#undef P_
+#undef O_
+#undef TO_
+#undef SO_
+
+static int vx__cp_in(const vx__cp_field *f, long version)
 {
-  fprintf(f, "topology %a %a %a %d %a %a\n", t->l_t1, t->l_new, t->a_min,
-          t->constant_cell_number, t->lambda0, t->delta_lambda);
+  return f->since <= version && (f->until == 0 || version < f->until);
 }
 
-static vx_status vx__topology_options_parse(vx_reader *r, vx_topology_options *t)
+static void *vx__cp_addr(const vx__cp_field *f, const vx__cp_record *rec)
 {
-  vx_status st;
-  long ccn;
-  vx_topology_options_init(t);
-  if ((st = vx__read_keyword(r, "topology")) != VX_OK ||
-      (st = vx__read_double(r, "l_t1", &t->l_t1)) != VX_OK ||
-      (st = vx__read_double(r, "l_new", &t->l_new)) != VX_OK ||
-      (st = vx__read_double(r, "a_min", &t->a_min)) != VX_OK ||
-      (st = vx__read_long(r, "constant cell number flag", 0, 1, &ccn)) != VX_OK ||
-      (st = vx__read_double(r, "new bond lambda0", &t->lambda0)) != VX_OK ||
-      (st = vx__read_double(r, "new bond delta_lambda", &t->delta_lambda)) != VX_OK)
-    return st;
-  t->constant_cell_number = (int)ccn;
-  return VX_OK;
+  char *b = NULL;
+  switch (f->base) {
+  case VX__CP_P: b = (char *)rec->p; break;
+  case VX__CP_O: b = (char *)rec->o; break;
+  case VX__CP_TO: b = (char *)rec->to; break;
+  case VX__CP_SO: b = (char *)rec->so; break;
+  case VX__CP_REC: b = (char *)rec; break;
+  }
+  return b + f->offset;
+}
+
+static void vx__cp_print_value(FILE *out, const vx__cp_field *f, const void *a)
+{
+  switch (f->type) {
+  case VX__CP_DOUBLE:
+  case VX__CP_NAN: fprintf(out, "%a", *(const double *)a); break;
+  case VX__CP_INT: fprintf(out, "%d", *(const int *)a); break;
+  case VX__CP_LONG: fprintf(out, "%ld", *(const long *)a); break;
+  case VX__CP_ULONG: fprintf(out, "%lu", *(const unsigned long *)a); break;
+  case VX__CP_SIZE: fprintf(out, "%zu", *(const size_t *)a); break;
+  }
 }
 
 static int vx__finite_state(const vx_protocol *p)
@@ -52,29 +163,24 @@ static int vx__finite_state(const vx_protocol *p)
 static vx_status vx__checkpoint_file(FILE *f, const void *ctx)
 {
   const vx_protocol *p = ctx;
-  const vx_protocol_options *o = &p->opt;
-  const vx_solver_options *so = &o->solver;
+  vx__cp_record rec;
   const unsigned char *state = gsl_rng_state(p->rng);
   size_t i, n = gsl_rng_size(p->rng);
+  /* the table addresses the protocol's own structs (read only here) */
+  rec.p = (vx_protocol *)p;
+  rec.o = (vx_protocol_options *)&p->opt;
+  rec.to = (vx_topology_options *)&p->topo_opt;
+  rec.so = (vx_solver_options *)&p->solver_opt;
+  rec.noise_dl = p->opt.delta_lambda;
   fprintf(f, "%s %d\n", VX_CHECKPOINT_MAGIC, VX_CHECKPOINT_FORMAT);
   fprintf(f, "# written by libvertex %s; format: docs/file-format.md\n", vx_version());
-  fprintf(f, "time %a %a %ld\n", p->time, p->t_origin, p->step);
-  fprintf(f, "boxmode %d %a %a %a %a %a\n", (int)p->mode, p->rate, p->lx0, p->ly0, p->rho,
-          p->gamma);
-  fprintf(f, "noise %a\n", p->lambda0);
-  fprintf(f, "options %a %a %a %a %lu %d %d %d %d\n", o->dt, o->tau, o->delta_lambda,
-          o->lambda0, o->seed, o->topology, o->record_interval, o->max_substep_depth,
-          o->max_topology_rounds);
-  vx__topology_options_print(f, &o->topo);
-  fprintf(f, "solver %d %a %d %d %d %d %a %a %d %d %a\n", (int)so->method, so->force_tolerance,
-          so->max_iterations, (int)so->ordering, so->reuse_ordering, so->saddle_check,
-          so->fire_dt, so->fire_dt_max, so->lagged_factor, so->max_pcg_iterations,
-          so->stop_bond_length);
-  fprintf(f, "dynamics %d %a %a\n", (int)o->dynamics, o->friction, o->integrator_dt);
-  fprintf(f, "local %d %a %a %d\n", o->global_interval, o->local_bond_length, o->local_cell_area,
-          o->stationary_tensions);
-  fprintf(f, "counts %zu %zu %zu %zu %zu %zu\n", p->counts.t1, p->counts.t1_reverted,
-          p->counts.extrusions, p->counts.divisions, p->counts.merges, p->counts.splits);
+  for (i = 0; i < VX_CP_NFIELDS; i++) {
+    const vx__cp_field *fl = &vx__cp_fields[i];
+    if (!vx__cp_in(fl, VX_CHECKPOINT_FORMAT)) continue;
+    fprintf(f, "%s = ", fl->key);
+    vx__cp_print_value(f, fl, vx__cp_addr(fl, &rec));
+    fputc('\n', f);
+  }
   fprintf(f, "rng %s %zu ", VX_RNG_NAME, n);
   for (i = 0; i < n; i++) fprintf(f, "%02x", state[i]);
   fputc('\n', f);
@@ -103,14 +209,6 @@ vx_status vx_protocol_save(const vx_protocol *p, const char *path)
   return vx__atomic_write(path, vx__checkpoint_file, p);
 }
 
-static vx_status vx__read_int(vx_reader *r, const char *what, long lo, long hi, int *x)
-{
-  long v;
-  vx_status st = vx__read_long(r, what, lo, hi, &v);
-  if (st == VX_OK) *x = (int)v;
-  return st;
-}
-
 static vx_status vx__read_maybe_nan(vx_reader *r, const char *what, double *x)
 {
   char *e;
@@ -122,6 +220,106 @@ static vx_status vx__read_maybe_nan(vx_reader *r, const char *what, double *x)
   return VX_OK;
 }
 
+/* One value of field f into its place in rec. */
+static vx_status vx__cp_read_value(vx_reader *r, const vx__cp_field *f, vx__cp_record *rec)
+{
+  void *a = vx__cp_addr(f, rec);
+  vx_status st = VX_OK;
+  long v;
+  switch (f->type) {
+  case VX__CP_DOUBLE: return vx__read_double(r, f->key, a);
+  case VX__CP_NAN: return vx__read_maybe_nan(r, f->key, a);
+  case VX__CP_INT:
+    if ((st = vx__read_long(r, f->key, f->lo, f->hi, &v)) == VX_OK) *(int *)a = (int)v;
+    return st;
+  case VX__CP_LONG: return vx__read_long(r, f->key, f->lo, f->hi, a);
+  case VX__CP_ULONG:
+    if ((st = vx__read_long(r, f->key, 0, f->hi, &v)) == VX_OK) *(unsigned long *)a = (unsigned long)v;
+    return st;
+  case VX__CP_SIZE: return vx__read_size(r, f->key, (size_t)LONG_MAX, a);
+  }
+  return vx__fail(VX_ERR_FORMAT, "line %ld: %s: unknown field type", r->line, f->key);
+}
+
+/* Formats 1-3: the positional lines, each keyword followed by the values
+ * of its fields in table order. */
+static vx_status vx__cp_read_lines(vx_reader *r, long version, vx__cp_record *rec)
+{
+  size_t i = 0;
+  vx_status st;
+  while (i < VX_CP_NFIELDS) {
+    const char *line = vx__cp_fields[i].line;
+    int opened = 0;
+    for (; i < VX_CP_NFIELDS && strcmp(vx__cp_fields[i].line, line) == 0; i++) {
+      if (!vx__cp_in(&vx__cp_fields[i], version)) continue;
+      if (!opened && (st = vx__read_keyword(r, line)) != VX_OK) return st;
+      opened = 1;
+      if ((st = vx__cp_read_value(r, &vx__cp_fields[i], rec)) != VX_OK) return st;
+    }
+  }
+  return VX_OK;
+}
+
+/* Format 4: "key = value" lines in any order up to the "rng" keyword
+ * (consumed); every field of the table exactly once. */
+static vx_status vx__cp_read_keys(vx_reader *r, long version, vx__cp_record *rec)
+{
+  unsigned char seen[VX_CP_NFIELDS];
+  size_t i;
+  vx_status st;
+  memset(seen, 0, sizeof seen);
+  for (;;) {
+    if (!vx__read_token(r))
+      return r->tok[0] ? VX_ERR_FORMAT
+                       : vx__fail(VX_ERR_FORMAT, "line %ld: expected a field or 'rng', found end "
+                                                 "of file",
+                                  r->line);
+    if (strcmp(r->tok, "rng") == 0) break;
+    for (i = 0; i < VX_CP_NFIELDS; i++)
+      if (vx__cp_in(&vx__cp_fields[i], version) && strcmp(vx__cp_fields[i].key, r->tok) == 0)
+        break;
+    if (i == VX_CP_NFIELDS)
+      return vx__fail(VX_ERR_FORMAT, "line %ld: unknown field '%s'", r->line, r->tok);
+    if (seen[i])
+      return vx__fail(VX_ERR_FORMAT, "line %ld: field '%s' given twice", r->line, r->tok);
+    seen[i] = 1;
+    if ((st = vx__read_keyword(r, "=")) != VX_OK ||
+        (st = vx__cp_read_value(r, &vx__cp_fields[i], rec)) != VX_OK)
+      return st;
+  }
+  for (i = 0; i < VX_CP_NFIELDS; i++)
+    if (vx__cp_in(&vx__cp_fields[i], version) && !seen[i])
+      return vx__fail(VX_ERR_FORMAT, "line %ld: field '%s' is missing", r->line,
+                      vx__cp_fields[i].key);
+  return VX_OK;
+}
+
+/* The scalars of a checkpoint into rec (options initialised first: the
+ * fields an older format lacks keep their defaults), checked. */
+static vx_status vx__cp_read_fields(vx_reader *r, long version, vx__cp_record *rec)
+{
+  vx_status st;
+  vx_protocol_options_init(rec->o);
+  vx_topology_options_init(rec->to);
+  vx_solver_options_init(rec->so);
+  rec->o->topo = rec->to;
+  rec->o->solver = rec->so;
+  /* older formats balance globally at every step, as 0.2 did */
+  rec->o->global_interval = 1;
+  st = version >= 4 ? vx__cp_read_keys(r, version, rec) : vx__cp_read_lines(r, version, rec);
+  if (st != VX_OK) return st;
+  if (!vx_box_mode_name(rec->p->mode))
+    return vx__fail(VX_ERR_FORMAT, "line %ld: box mode %d is not a vx_box_mode", r->line,
+                    (int)rec->p->mode);
+  /* before format 3 delta_lambda was stored twice; the library kept the
+   * copies equal, so a difference is a damaged file */
+  if (version < 3 && !(rec->noise_dl == rec->o->delta_lambda))
+    return vx__fail(VX_ERR_FORMAT, "delta_lambda %g of the \"noise\" line differs from the "
+                                   "options' %g",
+                    rec->noise_dl, rec->o->delta_lambda);
+  return VX_OK;
+}
+
 static int vx__hexval(char c)
 {
   if (c >= '0' && c <= '9') return c - '0';
@@ -130,118 +328,14 @@ static int vx__hexval(char c)
   return -1;
 }
 
-/* The "time", "boxmode" and "noise" lines into p (before format 3 the noise
- * line holds delta_lambda: into *noise_dl). */
-static vx_status vx__checkpoint_parse_state(vx_reader *r, long version, vx_protocol *p,
-                                            double *noise_dl)
-{
-  vx_status st;
-  long mode;
-  if ((st = vx__read_keyword(r, "time")) != VX_OK ||
-      (st = vx__read_double(r, "time", &p->time)) != VX_OK ||
-      (st = vx__read_double(r, "time origin", &p->t_origin)) != VX_OK ||
-      (st = vx__read_long(r, "step", 0, LONG_MAX, &p->step)) != VX_OK)
-    return st;
-  if ((st = vx__read_keyword(r, "boxmode")) != VX_OK ||
-      (st = vx__read_long(r, "box mode", 0, INT_MAX, &mode)) != VX_OK ||
-      (st = vx__read_double(r, "rate", &p->rate)) != VX_OK ||
-      (st = vx__read_double(r, "Lx0", &p->lx0)) != VX_OK ||
-      (st = vx__read_double(r, "Ly0", &p->ly0)) != VX_OK ||
-      (st = vx__read_double(r, "rho", &p->rho)) != VX_OK ||
-      (st = vx__read_double(r, "gamma", &p->gamma)) != VX_OK)
-    return st;
-  if (!vx_box_mode_name((vx_box_mode)mode))
-    return vx__fail(VX_ERR_FORMAT, "line %ld: box mode %ld is not a vx_box_mode", r->line, mode);
-  p->mode = (vx_box_mode)mode;
-  if ((st = vx__read_keyword(r, "noise")) != VX_OK ||
-      (st = vx__read_double(r, "lambda0", &p->lambda0)) != VX_OK ||
-      (version < 3 && (st = vx__read_double(r, "delta_lambda", noise_dl)) != VX_OK))
-    return st;
-  return VX_OK;
-}
-
-/* The "options" line and the topology options into o; *noise_dl is the
- * noise line's delta_lambda (before format 3). */
-static vx_status vx__checkpoint_parse_options(vx_reader *r, long version, vx_protocol_options *o,
-                                              const double *noise_dl)
-{
-  vx_status st;
-  long seed;
-  if ((st = vx__read_keyword(r, "options")) != VX_OK ||
-      (st = vx__read_double(r, "dt", &o->dt)) != VX_OK ||
-      (st = vx__read_double(r, "tau", &o->tau)) != VX_OK ||
-      (st = vx__read_double(r, "delta_lambda option", &o->delta_lambda)) != VX_OK ||
-      (st = vx__read_maybe_nan(r, "lambda0 option", &o->lambda0)) != VX_OK ||
-      (st = vx__read_long(r, "seed", 0, LONG_MAX, &seed)) != VX_OK ||
-      (st = vx__read_int(r, "topology flag", 0, 1, &o->topology)) != VX_OK ||
-      (st = vx__read_int(r, "record interval", 1, INT_MAX, &o->record_interval)) != VX_OK ||
-      (st = vx__read_int(r, "max substep depth", 0, 20, &o->max_substep_depth)) != VX_OK ||
-      (st = vx__read_int(r, "max topology rounds", 1, INT_MAX, &o->max_topology_rounds)) !=
-          VX_OK)
-    return st;
-  o->seed = (unsigned long)seed;
-  /* before format 3 delta_lambda was stored twice; the library kept the
-   * copies equal, so a difference is a damaged file */
-  if (version < 3 && !(*noise_dl == o->delta_lambda))
-    return vx__fail(VX_ERR_FORMAT, "line %ld: delta_lambda %g of the \"noise\" line differs from "
-                                   "the options' %g",
-                    r->line, *noise_dl, o->delta_lambda);
-  return vx__topology_options_parse(r, &o->topo);
-}
-
-/* The "solver", "dynamics" (format 2 on) and "local" (format 3 on) lines into o. */
-static vx_status vx__checkpoint_parse_solver(vx_reader *r, long version, vx_protocol_options *o)
-{
-  vx_status st;
-  vx_solver_options *so = &o->solver;
-  int method, ordering;
-  if ((st = vx__read_keyword(r, "solver")) != VX_OK ||
-      (st = vx__read_int(r, "solver method", 0, 4, &method)) != VX_OK ||
-      (st = vx__read_double(r, "force tolerance", &so->force_tolerance)) != VX_OK ||
-      (st = vx__read_int(r, "max iterations", 0, INT_MAX, &so->max_iterations)) != VX_OK ||
-      (st = vx__read_int(r, "ordering", 0, 3, &ordering)) != VX_OK ||
-      (st = vx__read_int(r, "reuse ordering", 0, 1, &so->reuse_ordering)) != VX_OK ||
-      (st = vx__read_int(r, "saddle check", 0, 2, &so->saddle_check)) != VX_OK ||
-      (st = vx__read_double(r, "fire dt", &so->fire_dt)) != VX_OK ||
-      (st = vx__read_double(r, "fire dt max", &so->fire_dt_max)) != VX_OK ||
-      (st = vx__read_int(r, "lagged factor", 0, 1, &so->lagged_factor)) != VX_OK ||
-      (st = vx__read_int(r, "max pcg iterations", 0, INT_MAX, &so->max_pcg_iterations)) != VX_OK)
-    return st;
-  if (version >= 3 &&
-      (st = vx__read_double(r, "stop bond length", &so->stop_bond_length)) != VX_OK)
-    return st;
-  so->method = (vx_method)method;
-  so->ordering = (vx_ordering)ordering;
-  if (version >= 2) {
-    int dyn;
-    if ((st = vx__read_keyword(r, "dynamics")) != VX_OK ||
-        (st = vx__read_int(r, "dynamics", 0, 1, &dyn)) != VX_OK ||
-        (st = vx__read_double(r, "friction", &o->friction)) != VX_OK ||
-        (st = vx__read_double(r, "integrator dt", &o->integrator_dt)) != VX_OK)
-      return st;
-    o->dynamics = (vx_dynamics)dyn;
-  }
-  if (version >= 3) {
-    /* older formats balance globally at every step, as 0.2 did */
-    if ((st = vx__read_keyword(r, "local")) != VX_OK ||
-        (st = vx__read_int(r, "global interval", 1, INT_MAX, &o->global_interval)) != VX_OK ||
-        (st = vx__read_double(r, "local bond length", &o->local_bond_length)) != VX_OK ||
-        (st = vx__read_double(r, "local cell area", &o->local_cell_area)) != VX_OK ||
-        (st = vx__read_int(r, "stationary tensions", 0, 1, &o->stationary_tensions)) != VX_OK)
-      return st;
-  } else {
-    o->global_interval = 1;
-  }
-  return VX_OK;
-}
-
-/* The "rng" line: the generator state (*rng_n bytes, allocated into *rng_state). */
+/* The "rng" line after its keyword: the generator state (*rng_n bytes,
+ * allocated into *rng_state). */
 static vx_status vx__checkpoint_parse_rng(vx_reader *r, unsigned char **rng_state, size_t *rng_n)
 {
   vx_status st;
   size_t n, i;
   const size_t max_rng = 1 << 16;
-  if ((st = vx__read_keyword(r, "rng")) != VX_OK || (st = vx__read_keyword(r, VX_RNG_NAME)) != VX_OK ||
+  if ((st = vx__read_keyword(r, VX_RNG_NAME)) != VX_OK ||
       (st = vx__read_size(r, "generator state size", max_rng, &n)) != VX_OK)
     return st;
   /* the hex string may be longer than a token: read it byte pair by pair */
@@ -264,29 +358,18 @@ static vx_status vx__checkpoint_parse_rng(vx_reader *r, unsigned char **rng_stat
   return VX_OK;
 }
 
-/* Parse the protocol section into p (fields) and o (options). */
-static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx_protocol *p,
-                                      vx_protocol_options *o, unsigned char **rng_state, size_t *rng_n,
-                                      vx__pc_saved *pcs, double **fvals, size_t *fn, double *ftau,
-                                      long **merges, size_t *nm, double *noise_dl)
+/* Parse the protocol section into rec (scalars), the generator state,
+ * the solver's state and the pending merges. */
+static vx_status vx__checkpoint_parse(vx_reader *r, long version, vx__cp_record *rec,
+                                      unsigned char **rng_state, size_t *rng_n, vx__pc_saved *pcs,
+                                      double **fvals, size_t *fn, double *ftau, long **merges,
+                                      size_t *nm)
 {
   vx_status st;
   size_t i;
-  vx_protocol_options_init(o);
-  if ((st = vx__checkpoint_parse_state(r, version, p, noise_dl)) != VX_OK ||
-      (st = vx__checkpoint_parse_options(r, version, o, noise_dl)) != VX_OK ||
-      (st = vx__checkpoint_parse_solver(r, version, o)) != VX_OK)
-    return st;
-  if ((st = vx__read_keyword(r, "counts")) != VX_OK ||
-      (st = vx__read_size(r, "T1 count", (size_t)LONG_MAX, &p->counts.t1)) != VX_OK ||
-      (st = vx__read_size(r, "reverted T1 count", (size_t)LONG_MAX, &p->counts.t1_reverted)) !=
-          VX_OK ||
-      (st = vx__read_size(r, "extrusion count", (size_t)LONG_MAX, &p->counts.extrusions)) !=
-          VX_OK ||
-      (st = vx__read_size(r, "division count", (size_t)LONG_MAX, &p->counts.divisions)) != VX_OK ||
-      (st = vx__read_size(r, "merge count", (size_t)LONG_MAX, &p->counts.merges)) != VX_OK ||
-      (st = vx__read_size(r, "split count", (size_t)LONG_MAX, &p->counts.splits)) != VX_OK)
-    return st;
+  if ((st = vx__cp_read_fields(r, version, rec)) != VX_OK) return st;
+  /* format 4's field list ends at (and consumed) the "rng" keyword */
+  if (version < 4 && (st = vx__read_keyword(r, "rng")) != VX_OK) return st;
   if ((st = vx__checkpoint_parse_rng(r, rng_state, rng_n)) != VX_OK) return st;
   if (version >= 3) {
     if ((st = vx__pc_parse(r, pcs)) != VX_OK) return st;
@@ -317,13 +400,16 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
   char *data = NULL;
   size_t size, rng_n = 0, fn = 0;
   unsigned char *rng_state = NULL;
-  double *fvals = NULL, ftau = 0, noise_dl = 0;
+  double *fvals = NULL, ftau = 0;
   long *merges = NULL;
   size_t nm = 0;
   vx__pc_saved pcs;
   vx_reader r;
   vx_protocol tmp, *p = NULL;
   vx_protocol_options o;
+  vx_topology_options to;
+  vx_solver_options so;
+  vx__cp_record rec;
   vx_network *net = NULL;
   vx_status st;
   long ver;
@@ -345,8 +431,13 @@ vx_status vx_protocol_load(vx_protocol **out, vx_network **netp, const char *pat
                   ver, VX_CHECKPOINT_FORMAT);
     goto done;
   }
-  if ((st = vx__checkpoint_parse(&r, ver, &tmp, &o, &rng_state, &rng_n, &pcs, &fvals, &fn, &ftau,
-                                  &merges, &nm, &noise_dl)) != VX_OK)
+  rec.p = &tmp;
+  rec.o = &o;
+  rec.to = &to;
+  rec.so = &so;
+  rec.noise_dl = 0;
+  if ((st = vx__checkpoint_parse(&r, ver, &rec, &rng_state, &rng_n, &pcs, &fvals, &fn, &ftau,
+                                  &merges, &nm)) != VX_OK)
     goto done;
   if ((st = vx__network_parse(&r, &net)) != VX_OK) goto done;
   if ((st = vx__protocol_validate(&o)) != VX_OK) {

@@ -49,3 +49,29 @@ vx_status vx__struct_size_check(const char *fn, const char *type, size_t size, s
   return vx__fail(VX_ERR_INVALID_ARG, "%s%s%s.struct_size is %zu, expected %zu: call %s_init()",
                   fn ? fn : "", fn ? ": " : "", type, size, expected, type);
 }
+
+size_t vx__layout_size(size_t struct_size, const size_t *layouts, size_t n_layouts)
+{
+  size_t i;
+  if (n_layouts == 0) return 0;
+  if (struct_size >= layouts[n_layouts - 1]) return layouts[n_layouts - 1];
+  for (i = 0; i + 1 < n_layouts; i++)
+    if (struct_size == layouts[i]) return struct_size;
+  return 0;
+}
+
+vx_status vx__result_out(const char *fn, const char *type, void *dst, const void *src,
+                         const size_t *layouts, size_t n_layouts)
+{
+  size_t given, n;
+  memcpy(&given, dst, sizeof given);
+  n = vx__layout_size(given, layouts, n_layouts);
+  if (n < sizeof given)
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "%s%s%s.struct_size is %zu, expected %zu: set it to sizeof(%s) before the "
+                    "call",
+                    fn ? fn : "", fn ? ": " : "", type, given,
+                    n_layouts ? layouts[n_layouts - 1] : 0, type);
+  memcpy((char *)dst + sizeof given, (const char *)src + sizeof given, n - sizeof given);
+  return VX_OK;
+}

@@ -28,6 +28,23 @@ vx_status vx__fail(vx_status status, const char *fmt, ...) VX_PRINTF(2, 3);
 vx_status vx__struct_size_check(const char *fn, const char *type, size_t size, size_t expected,
                                 int exact);
 
+/* The ABI rule of growing structs (docs/api-stability.md, "Options and
+ * results"): `layouts` lists the sizes of the struct's layouts of this
+ * SOVERSION, oldest first, the last being its sizeof. The layout a
+ * caller's struct_size selects: an exact earlier one, the current one for
+ * any size >= sizeof (a caller compiled with newer headers: the fields
+ * this library knows), else 0 (unknown: refuse). */
+size_t vx__layout_size(size_t struct_size, const size_t *layouts, size_t n_layouts);
+
+/* Write the result `src` (a struct whose first member is size_t
+ * struct_size, of the layouts above) into the caller's `dst`: only the
+ * bytes of the layout dst->struct_size selects, after struct_size (which
+ * stays as the caller set it). VX_ERR_INVALID_ARG with "[fn: ]TYPE.
+ * struct_size is N, expected M ..." and nothing written for an unknown
+ * size. */
+vx_status vx__result_out(const char *fn, const char *type, void *dst, const void *src,
+                         const size_t *layouts, size_t n_layouts);
+
 /* Allocation wrappers: every allocation of the library goes through these,
  * so that the fault-injection build can fail allocation number k. */
 void *vx__malloc(size_t size);

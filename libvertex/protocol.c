@@ -33,8 +33,8 @@ void vx_protocol_options_init(vx_protocol_options *o)
   o->lambda0 = NAN;
   o->seed = 1;
   o->topology = 1;
-  vx_topology_options_init(&o->topo);
-  vx_solver_options_init(&o->solver);
+  o->topo = NULL; /* vx_topology_options_init() */
+  o->solver = NULL; /* vx_solver_options_init() */
   o->record_interval = 1;
   o->max_substep_depth = VX_DEFAULT_SUBSTEP_DEPTH;
   o->max_topology_rounds = VX_DEFAULT_TOPOLOGY_ROUNDS;
@@ -52,19 +52,15 @@ void vx_protocol_options_init_paper(vx_protocol_options *o)
   if (!o) return;
   vx_protocol_options_init(o);
   o->dt = VX_TABLE1_DT;
-  o->solver.force_tolerance = VX_PAPER_FORCE_TOL;
   o->global_interval = 1;
 }
 
-/* The layouts callers may have been compiled with (docs/api-stability.md):
- * 0.1 ends before `dynamics`, 0.2 before `global_interval`. */
-static size_t vx__options_known_size(size_t n)
-{
-  const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
-  const size_t size_0_2 = offsetof(vx_protocol_options, global_interval);
-  if (n == size_0_1 || n == size_0_2) return n;
-  return n >= sizeof(vx_protocol_options) ? sizeof(vx_protocol_options) : 0;
-}
+/* The layouts of vx_protocol_options of this SOVERSION (vx__layout_size;
+ * docs/api-stability.md): append the size of the current one before a
+ * field is added. 0.3 started the list (SOVERSION 1): the 0.1 and 0.2
+ * layouts held topo and solver by value. */
+static const size_t vx__options_layouts[] = {sizeof(vx_protocol_options)};
+#define VX_OPTIONS_LAYOUTS (sizeof vx__options_layouts / sizeof vx__options_layouts[0])
 
 /* The checks shared by the options and the setters of values that may
  * change during a run. */
@@ -99,11 +95,6 @@ static vx_status vx__check_integrator_dt(double h)
 vx_status vx__protocol_validate(const vx_protocol_options *o)
 {
   vx_status st;
-  if (o->struct_size < sizeof(vx_protocol_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_protocol_options.struct_size is %zu, expected %zu: call "
-                    "vx_protocol_options_init()",
-                    o->struct_size, sizeof(vx_protocol_options));
   if (!(o->dt > 0) || !isfinite(o->dt))
     return vx__fail(VX_ERR_INVALID_ARG, "protocol dt = %g must be finite and > 0", o->dt);
   if (!(o->tau > 0) || !isfinite(o->tau))
@@ -134,7 +125,7 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
       (st = vx__check_integrator_dt(o->integrator_dt)) != VX_OK ||
       (st = vx__check_delta_lambda(o->delta_lambda)) != VX_OK)
     return st;
-  return vx__topology_options_validate(&o->topo);
+  return vx__topology_options_validate(o->topo);
 }
 
 static vx_status vx__ou_apply(vx_network *net, double lambda0, double dl, double dt, double tau,
@@ -148,6 +139,10 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   p = vx__calloc(1, sizeof *p);
   if (!p) return vx__fail(VX_ERR_NOMEM, "out of memory allocating a protocol");
   p->opt = *o;
+  p->topo_opt = *o->topo;
+  p->solver_opt = *o->solver;
+  p->opt.topo = &p->topo_opt;
+  p->opt.solver = &p->solver_opt;
   p->net = net;
   p->lambda0 = isnan(o->lambda0) ? net->mech.Lambda0 : o->lambda0;
   p->mode = VX_BOX_FIXED;
@@ -163,9 +158,9 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   {
     /* a bond collapsing below the T1 threshold stops the relaxation: the
      * topology step merges it (paper App. A) */
-    vx_solver_options so = o->solver;
-    if (o->topology && o->topo.l_t1 > 0 && so.stop_bond_length == 0)
-      so.stop_bond_length = o->topo.l_t1;
+    vx_solver_options so = p->solver_opt;
+    if (o->topology && p->topo_opt.l_t1 > 0 && so.stop_bond_length == 0)
+      so.stop_bond_length = p->topo_opt.l_t1;
     st = vx_solver_create(&p->solver, &so);
   }
   if (st != VX_OK) {
@@ -176,24 +171,52 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   return VX_OK;
 }
 
+/* The options of vx_protocol_create() in the current layout, with the
+ * nested options copied into *to and *so (their defaults for NULL). */
+static vx_status vx__options_take(const vx_protocol_options *opts, vx_protocol_options *o,
+                                  vx_topology_options *to, vx_solver_options *so)
+{
+  vx_protocol_options_init(o);
+  vx_topology_options_init(to);
+  vx_solver_options_init(so);
+  if (opts) {
+    /* an older layout: its fields are taken, the later ones keep their
+     * defaults */
+    size_t n = vx__layout_size(opts->struct_size, vx__options_layouts, VX_OPTIONS_LAYOUTS);
+    if (n == 0)
+      return vx__struct_size_check("vx_protocol_create", "vx_protocol_options",
+                                   opts->struct_size, sizeof *opts, 1);
+    memcpy((char *)o + sizeof o->struct_size, (const char *)opts + sizeof o->struct_size,
+           n - sizeof o->struct_size);
+    /* the nested options are checked by their own rules (exact layouts
+     * for the topology, at least the current one for the solver) */
+    if (o->topo) {
+      vx_status st = vx__topology_options_validate(o->topo);
+      if (st != VX_OK) return st;
+      *to = *o->topo;
+    }
+    if (o->solver) {
+      if (o->solver->struct_size < sizeof *so)
+        return vx__struct_size_check("vx_protocol_create", "vx_solver_options",
+                                     o->solver->struct_size, sizeof *so, 0);
+      *so = *o->solver;
+    }
+  }
+  o->topo = to;
+  o->solver = so;
+  return VX_OK;
+}
+
 vx_status vx_protocol_create(vx_protocol **out, vx_network *net, const vx_protocol_options *opts)
 {
   vx_protocol_options o;
+  vx_topology_options to;
+  vx_solver_options so;
   vx_status st;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: out is NULL");
   *out = NULL;
   if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: network is NULL");
-  if (opts) {
-    /* an older layout: its fields are taken, the later ones keep their
-     * defaults */
-    size_t n = vx__options_known_size(opts->struct_size);
-    if (n == 0) return vx__protocol_validate(opts);
-    vx_protocol_options_init(&o);
-    memcpy((char *)&o + sizeof o.struct_size, (const char *)opts + sizeof o.struct_size,
-           n - sizeof o.struct_size);
-  } else {
-    vx_protocol_options_init(&o);
-  }
+  if ((st = vx__options_take(opts, &o, &to, &so)) != VX_OK) return st;
   if ((st = vx__protocol_validate(&o)) != VX_OK) return st;
   if ((st = vx_network_check(net)) != VX_OK) return st;
   if ((st = vx__protocol_new(out, net, &o)) != VX_OK) return st;
@@ -283,7 +306,7 @@ vx_status vx_protocol_set_tolerance(vx_protocol *p, double tol)
 {
   vx_status st = vx__setter(p, "vx_protocol_set_tolerance",
                             p ? vx_solver_set_tolerance(p->solver, tol) : VX_OK);
-  if (st == VX_OK) p->opt.solver.force_tolerance = tol;
+  if (st == VX_OK) p->solver_opt.force_tolerance = tol;
   return st;
 }
 
@@ -291,7 +314,7 @@ vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opt
 {
   size_t n;
   if (!p || !opts) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_get_options: NULL argument");
-  n = vx__options_known_size(opts->struct_size);
+  n = vx__layout_size(opts->struct_size, vx__options_layouts, VX_OPTIONS_LAYOUTS);
   if (n == 0)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "vx_protocol_get_options: opts.struct_size is %zu, expected %zu: call "
@@ -387,6 +410,7 @@ void vx_protocol_timing(const vx_protocol *p, double *tensions, double *box, dou
 static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int full)
 {
   memset(o, 0, sizeof *o);
+  o->struct_size = sizeof *o;
   o->time = p->time;
   o->step = p->step;
   o->lx = p->net->h[0];
@@ -421,9 +445,15 @@ static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int full)
 
 vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)
 {
+  /* the layouts of vx_observables of this SOVERSION (vx__layout_size):
+   * append the size of the current one before a field is added */
+  static const size_t layouts[] = {sizeof(vx_observables)};
+  vx_observables o;
   if (!p || !obs) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_observables: NULL argument");
-  vx__fill_obs(p, obs, 1);
-  return VX_OK;
+  if (vx__layout_size(obs->struct_size, layouts, 1) == 0)
+    return vx__result_out("vx_protocol_observables", "vx_observables", obs, obs, layouts, 1);
+  vx__fill_obs(p, &o, 1);
+  return vx__result_out("vx_protocol_observables", "vx_observables", obs, &o, layouts, 1);
 }
 
 /* Call every observer; the first error aborts. The observables are only
@@ -527,7 +557,9 @@ static vx_status vx__box_step(vx_protocol *p, double dt)
 static vx_status vx__relax(vx_protocol *p)
 {
   double t0 = vx__now();
-  vx_status st = vx_solver_relax(p->solver, p->net, &p->last_stats);
+  vx_status st;
+  p->last_stats.struct_size = sizeof p->last_stats;
+  st = vx_solver_relax(p->solver, p->net, &p->last_stats);
   p->t_solver += vx__now() - t0;
   p->last_relaxations++;
   return st;
@@ -557,7 +589,7 @@ static vx_status vx__on_class(void *ctx, const vx_network *net, vx_event_class c
  * of the protocol (paper App. A), whatever opt.topo says about it. */
 static vx_status vx__topology_round(vx_protocol *p, int *changed)
 {
-  vx_topology_options o = p->opt.topo;
+  vx_topology_options o = p->topo_opt;
   vx_status st;
   o.lambda0 = p->lambda0;
   o.delta_lambda = p->opt.delta_lambda;
@@ -583,8 +615,8 @@ static vx_status vx__overdamped_substep(vx_protocol *p, double dt, double t_end)
     double adv, t0 = vx__now();
     int stopped, changed;
     st = vx__overdamped_integrate(p->net, p->opt.friction, h, left,
-                                  p->opt.topology ? p->opt.topo.l_t1 : 0,
-                                  p->opt.topology ? p->opt.topo.a_min : 0, &adv, &stopped,
+                                  p->opt.topology ? p->topo_opt.l_t1 : 0,
+                                  p->opt.topology ? p->topo_opt.a_min : 0, &adv, &stopped,
                                   &p->last_stats);
     p->t_solver += vx__now() - t0;
     p->last_relaxations++;

@@ -18,7 +18,10 @@ typedef struct {
 } vx_hook;
 
 struct vx_protocol {
-  vx_protocol_options opt; /* the one stored copy of every option (delta_lambda included) */
+  vx_protocol_options opt; /* the one stored copy of every option (delta_lambda included);
+                            * opt.topo and opt.solver point at topo_opt and solver_opt */
+  vx_topology_options topo_opt;
+  vx_solver_options solver_opt; /* as given: stop_bond_length 0 means l_t1 */
   vx_network *net; /* borrowed */
   vx_solver *solver;
   gsl_rng *rng;
@@ -67,6 +70,8 @@ struct vx_protocol {
   double topology_clock; /* start of the running topology interval */
 };
 
+/* The checks of vx_protocol_create() on options of the current layout
+ * whose topo and solver point at full structs (not NULL). */
 vx_status vx__protocol_validate(const vx_protocol_options *o);
 vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol_options *o);
 

@@ -110,7 +110,11 @@ void vx_solver_destroy(vx_solver *s)
 
 void vx_solver_get_options(const vx_solver *s, vx_solver_options *o)
 {
-  if (s && o) *o = s->opt;
+  /* only the layout of the caller's struct_size (docs/api-stability.md);
+   * an unknown size is left alone */
+  static const size_t layouts[] = {sizeof(vx_solver_options)};
+  if (s && o && vx__layout_size(o->struct_size, layouts, 1) != 0)
+    (void)vx__result_out(NULL, "vx_solver_options", o, &s->opt, layouts, 1);
 }
 
 vx_status vx_solver_set_tolerance(vx_solver *s, double tol)
@@ -165,6 +169,12 @@ static vx_status vx__relax_dispatch(vx_solver *s, vx_network *net, vx_relax_stat
   return vx__fail(VX_ERR_INVALID_ARG, "unknown method %d", (int)s->opt.method);
 }
 
+/* The layouts of vx_relax_stats of this SOVERSION (vx__layout_size):
+ * append the size of the current one before a field is added. */
+static const size_t vx__relax_stats_layouts[] = {sizeof(vx_relax_stats)};
+#define VX_RELAX_STATS_LAYOUTS \
+  (sizeof vx__relax_stats_layouts / sizeof vx__relax_stats_layouts[0])
+
 vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
 {
   vx_relax_stats st;
@@ -172,6 +182,10 @@ vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
   double t0 = vx__now();
   size_t c = 0, v;
   if (!s || !net) return vx__fail(VX_ERR_INVALID_ARG, "vx_solver_relax: NULL argument");
+  if (stats && vx__layout_size(stats->struct_size, vx__relax_stats_layouts,
+                               VX_RELAX_STATS_LAYOUTS) == 0)
+    return vx__result_out("vx_solver_relax", "vx_relax_stats", stats, stats,
+                          vx__relax_stats_layouts, VX_RELAX_STATS_LAYOUTS);
   memset(&st, 0, sizeof st);
   st.struct_size = sizeof st;
   st.short_bond = -1;
@@ -225,6 +239,10 @@ vx_status vx_solver_relax(vx_solver *s, vx_network *net, vx_relax_stats *stats)
   st.energy = vx__energy_gradient(net, s->g);
   st.max_force = vx__max_force(net->nv, s->g);
   st.seconds = vx__now() - t0;
-  if (stats) *stats = st;
+  if (stats) {
+    vx_status w = vx__result_out("vx_solver_relax", "vx_relax_stats", stats, &st,
+                                 vx__relax_stats_layouts, VX_RELAX_STATS_LAYOUTS);
+    if (w != VX_OK) return w; /* not reached: the size was checked on entry */
+  }
   return r;
 }

@@ -29,7 +29,7 @@ int main(int argc, char **argv)
 {
   vx_network *net = NULL;
   vx_protocol *p = NULL;
-  vx_observables obs;
+  vx_observables obs = {.struct_size = sizeof(vx_observables)};
   vx_event_counts c;
   long total, every;
   int nx, ny, rc = 0;

@@ -26,6 +26,9 @@
 #include "testutil.h"
 #include "vertex/protocol.h"
 
+/* the force tolerance of a protocol with solver = NULL (vx_solver_options_init) */
+#define VX_TEST_TOL 1e-10
+
 static vx_solver *solver(vx_method m, double tol, int maxit, int saddle)
 {
   vx_solver_options o;
@@ -60,7 +63,7 @@ static void test_fire_collapse(void)
 {
   vx_network *net, *copy;
   vx_solver *s = solver(VX_METHOD_FIRE, 1e-8, 20000, 1);
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r;
   double l;
   if (vx_network_create_hexagonal(&net, 6, 6, NULL) != VX_OK) return;
@@ -82,12 +85,15 @@ static void test_fire_collapse(void)
   {
     vx_protocol *p;
     vx_protocol_options o;
-    vx_observables ob;
+    vx_solver_options so;
+    vx_observables ob = {.struct_size = sizeof(vx_observables)};
     vx_protocol_options_init(&o);
+    vx_solver_options_init(&so);
     o.delta_lambda = 0;
-    o.solver.method = VX_METHOD_FIRE;
-    o.solver.force_tolerance = 1e-8;
-    o.solver.max_iterations = 20000;
+    so.method = VX_METHOD_FIRE;
+    so.force_tolerance = 1e-8;
+    so.max_iterations = 20000;
+    o.solver = &so;
     VXT_STATUS(vx_protocol_create(&p, copy, &o), VX_OK, "protocol create");
     /* the OU step pulls bond 0 back towards Lambda0 only by e^{-0.01}: it
      * still collapses within this step */
@@ -110,7 +116,7 @@ static void test_bfgs_roundoff(void)
   vx_network *net;
   vxt_rng rng = {7};
   vx_solver *s = solver(VX_METHOD_BFGS, 1e-10, 0, 1);
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r;
   size_t b;
   if (vx_network_create_hexagonal(&net, 10, 10, NULL) != VX_OK) return;
@@ -141,7 +147,7 @@ static void test_newton_saddle(void)
   vx_mechanics m;
   vx_network *net, *copy;
   vx_solver *s;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   double W0;
   vx_mechanics_init(&m);
   m.Lambda0 = -0.5;
@@ -232,7 +238,7 @@ static void test_overdamped_blowup(void)
   vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.2);
   VXT_STATUS(vx_protocol_advance(p, 0.2), VX_OK, "20 stable steps");
   {
-    vx_observables ob;
+    vx_observables ob = {.struct_size = sizeof(vx_observables)};
     vx_protocol_observables(p, &ob);
     /* after 20 steps the residual force is set by the drive: the box moves
      * at rate 0.2 and the vertices lag by ~xi * rate, forces ~1e-3 * 0.2 * k */
@@ -257,7 +263,7 @@ static void test_large_shear_step(void)
   vx_network *net;
   vx_protocol *p;
   vx_protocol_options o;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   int i, maxsub = 1, ok_steps = 0;
   double fmax = 0, t_before = 0;
   vx_status r = VX_OK;
@@ -278,7 +284,7 @@ static void test_large_shear_step(void)
   }
   VXT_CHECK(ok_steps >= 2 && maxsub > 1, "%d large steps succeeded, up to %d sub-steps", ok_steps,
             maxsub);
-  VXT_CHECK(fmax < o.solver.force_tolerance, "every accepted step balanced (worst f_max %.2e)",
+  VXT_CHECK(fmax < VX_TEST_TOL, "every accepted step balanced (worst f_max %.2e)",
             fmax);
   VXT_CHECK(r != VX_OK, "straining the 6-row box to Ly ~ one cell fails (status %d)", (int)r);
   if (r != VX_OK) {
@@ -287,7 +293,7 @@ static void test_large_shear_step(void)
               "cleanly, at the last balanced state: %s", vx_last_error());
     VXT_STATUS(vx_network_check(net), VX_OK, "restored network is valid");
     vx_protocol_observables(p, &ob);
-    VXT_CHECK(vx_network_max_force(net) < o.solver.force_tolerance,
+    VXT_CHECK(vx_network_max_force(net) < VX_TEST_TOL,
               "restored network is balanced (f_max %.2e)", vx_network_max_force(net));
   }
   vx_protocol_destroy(p);
@@ -302,7 +308,7 @@ static void test_glassy(void)
   vx_network *net;
   vx_protocol *p;
   vx_protocol_options o;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   vx_event_counts c0;
   int i;
   double fmax = 0;
@@ -322,7 +328,7 @@ static void test_glassy(void)
     if (ob.solver.max_force > fmax) fmax = ob.solver.max_force;
   }
   VXT_STATUS(r, VX_OK, "3 tau of pure shear at low noise");
-  VXT_CHECK(fmax < o.solver.force_tolerance, "every step balanced: worst f_max %.2e", fmax);
+  VXT_CHECK(fmax < VX_TEST_TOL, "every step balanced: worst f_max %.2e", fmax);
   VXT_CHECK(ob.counts.t1 > 0, "plastic T1s under shear: %zu", ob.counts.t1);
   vx_protocol_destroy(p);
   vx_network_destroy(net);
@@ -334,7 +340,7 @@ static void test_overdamped_checkpoint(void)
   vx_network *net, *net2;
   vx_protocol *p, *q;
   vx_protocol_options o;
-  vx_observables a, b;
+  vx_observables a = {.struct_size = sizeof(vx_observables)}, b = a;
   const char *path = "test_failure.ckpt";
   if (vx_network_create_hexagonal(&net, 4, 4, NULL) != VX_OK) return;
   vx_protocol_options_init(&o);

@@ -71,7 +71,7 @@ static void test_ground_state(void)
   VXT_CHECK(f < 1e-12, "regular lattice is force balanced (f_max %.2e)", f);
   {
     vx_solver *sv;
-    vx_relax_stats st;
+    vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
     double *x0 = malloc(2 * 96 * sizeof(double)), *x1 = malloc(2 * 96 * sizeof(double)), d = 0;
     size_t i;
     vx_network_get_positions(net, x0);

@@ -755,7 +755,7 @@ static void test_observables(void)
 {
   vx_network *net = NULL;
   vx_protocol *p = NULL;
-  vx_observables o;
+  vx_observables o = {.struct_size = sizeof(vx_observables)};
   int bad[2] = {0, 0};
   double s;
   vx_network_create_hexagonal(&net, 6, 6, NULL);

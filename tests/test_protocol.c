@@ -29,13 +29,16 @@ static vx_network *stiff(int nx, int ny)
 static vx_protocol *make(vx_network *net, double dt, double dl, int topology, unsigned long seed)
 {
   vx_protocol_options o;
+  vx_solver_options so;
   vx_protocol *p = NULL;
   vx_protocol_options_init(&o);
+  vx_solver_options_init(&so);
   o.dt = dt;
   o.delta_lambda = dl;
   o.topology = topology;
   o.seed = seed;
-  o.solver.force_tolerance = 1e-11;
+  so.force_tolerance = 1e-11;
+  o.solver = &so;
   if (vx_protocol_create(&p, net, &o) != VX_OK)
     printf("  protocol_create failed: %s\n", vx_last_error());
   return p;
@@ -130,7 +133,7 @@ static void test_pure_shear(void)
   {
     double sig[2], W[3], A, d = 0.01, mu_p, mu_w;
     int sgn;
-    vx_observables ob;
+    vx_observables ob = {.struct_size = sizeof(vx_observables)};
     for (sgn = 0; sgn < 2; sgn++) {
       vx_network_create_hexagonal(&net, 6, 6, NULL);
       p = make(net, 0.01, 0, 0, 1);
@@ -170,7 +173,7 @@ static void test_simple_shear(void)
   /* a tall, narrow box remaps every gamma = Lx / (2 Ly) ~ 0.1 */
   vx_network *net, *ref;
   vx_protocol *p;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   double gamma, lx, ly, s, maxjump = 0, maxinc = 0, prev = NAN, prevd = NAN;
   int k, remaps = 0;
   double sprev;
@@ -382,9 +385,10 @@ static void test_checkpoint_topology(void)
   vx_network_destroy(n1);
 }
 
-/* Options compiled against the 0.1 headers (struct ending before
- * `dynamics`) are accepted; the appended fields take their defaults and
- * whatever lies beyond the old size is not read (docs/api-stability.md). */
+/* The layouts of SOVERSION 0 (0.1 and 0.2, with topo and solver nested
+ * by value) are not layouts of this one: a size of neither the current
+ * layout nor an earlier one of SOVERSION 1 is refused, with nothing
+ * created (docs/api-stability.md). */
 static void test_options_0_1(void)
 {
   vx_network *net;
@@ -393,16 +397,10 @@ static void test_options_0_1(void)
   vx_network_create_hexagonal(&net, 4, 4, NULL);
   vx_protocol_options_init(&o);
   o.struct_size = offsetof(vx_protocol_options, dynamics);
-  o.dynamics = (vx_dynamics)7; /* garbage beyond the 0.1 size */
-  o.friction = -1;
-  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "0.1 layout accepted");
-  if (p) VXT_STATUS(vx_protocol_step(p), VX_OK, "0.1 layout: quasistatic step");
-  vx_protocol_destroy(p);
-  p = NULL;
-  o.struct_size = offsetof(vx_protocol_options, dynamics) - 1;
-  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG, "unknown size rejected");
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG, "a size of no layout refused");
   VXT_CHECK(p == NULL, "no protocol on error");
   o.struct_size = sizeof o;
+  o.dynamics = (vx_dynamics)7;
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG,
              "current layout: the garbage dynamics is read and rejected");
   vx_network_destroy(net);
@@ -418,12 +416,17 @@ static void test_checkpoint_stop_bond_length(void)
   vx_network *n1, *n2 = NULL;
   vx_protocol *p1, *p2 = NULL;
   vx_protocol_options o, got;
+  vx_solver_options so;
+  vx_topology_options to;
   vx_event_counts c1, c2;
   vx_network_create_hexagonal(&n1, 8, 8, NULL);
   vx_protocol_options_init(&o);
+  vx_solver_options_init(&so);
+  vx_topology_options_init(&to);
   o.seed = 9;
-  o.solver.force_tolerance = 1e-11;
-  o.solver.stop_bond_length = 0.5 * o.topo.l_t1;
+  so.force_tolerance = 1e-11;
+  so.stop_bond_length = 0.5 * to.l_t1;
+  o.solver = &so;
   VXT_STATUS(vx_protocol_create(&p1, n1, &o), VX_OK, "protocol with stop_bond_length l_t1/2");
   vx_protocol_set_box(p1, VX_BOX_SIMPLE_SHEAR, 0.1);
   VXT_STATUS(vx_protocol_advance(p1, 2.0), VX_OK, "run to t = 2");
@@ -435,9 +438,9 @@ static void test_checkpoint_stop_bond_length(void)
   if (p2) {
     vx_protocol_options_init(&got);
     VXT_STATUS(vx_protocol_get_options(p2, &got), VX_OK, "options of the loaded protocol");
-    VXT_CHECK(got.solver.stop_bond_length == o.solver.stop_bond_length,
+    VXT_CHECK(got.solver->stop_bond_length == so.stop_bond_length,
               "loaded stop_bond_length %.17g = the one set, %.17g",
-              got.solver.stop_bond_length, o.solver.stop_bond_length);
+              got.solver->stop_bond_length, so.stop_bond_length);
     VXT_STATUS(vx_protocol_advance(p2, 2.0), VX_OK, "resume to t = 4");
     vx_protocol_counts(p2, &c2);
     VXT_CHECK(same_state(n1, n2) && memcmp(&c1, &c2, sizeof c1) == 0,
@@ -519,18 +522,21 @@ static void test_substep_time(void)
   vx_network *net;
   vx_protocol *p;
   vx_protocol_options o;
+  vx_solver_options so;
   time_check c;
   int id = -1;
   vx_network_create_hexagonal(&net, 8, 8, NULL);
   vx_protocol_options_init(&o);
+  vx_solver_options_init(&so);
   o.seed = 21;
-  o.solver.force_tolerance = 1e-11;
+  so.force_tolerance = 1e-11;
+  o.solver = &so;
   vx_protocol_create(&p, net, &o);
   vx_protocol_set_box(p, VX_BOX_SIMPLE_SHEAR, 0.2);
   memset(&c, 0, sizeof c);
   c.p = p;
   c.dt = o.dt;
-  c.tol = o.solver.force_tolerance;
+  c.tol = so.force_tolerance;
   VXT_STATUS(vx_protocol_add_observer(p, time_obs, &c, &id), VX_OK, "add the time observer");
   VXT_STATUS(vx_protocol_advance(p, 1.0), VX_OK, "100 steps, every fourth retried once");
   VXT_CHECK(c.steps == 100 && c.bad_end == 0 && vx_protocol_time(p) == 100 * o.dt,
@@ -631,18 +637,24 @@ static void test_options_setters(void)
   vx_network *net = stiff(4, 4), *n2 = NULL;
   vx_protocol *p, *p2 = NULL;
   vx_protocol_options o, g;
+  vx_topology_options to;
+  vx_solver_options so;
   vx_protocol_options_init(&o);
+  vx_topology_options_init(&to);
+  vx_solver_options_init(&so);
   o.dt = 0.02;
   o.seed = 33;
-  o.topo.l_t1 = 0.012;
-  o.topo.l_new = 0.03;
-  o.solver.max_pcg_iterations = 9;
+  to.l_t1 = 0.012;
+  to.l_new = 0.03;
+  so.max_pcg_iterations = 9;
+  o.topo = &to;
+  o.solver = &so;
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
   vx_protocol_options_init(&g);
   VXT_STATUS(vx_protocol_get_options(p, &g), VX_OK, "get options");
-  VXT_CHECK(g.dt == 0.02 && g.seed == 33 && g.topo.l_t1 == 0.012 && g.topo.l_new == 0.03 &&
-                g.solver.max_pcg_iterations == 9 && isnan(g.lambda0) &&
-                g.delta_lambda == VX_TABLE1_DELTA_LAMBDA && g.solver.stop_bond_length == 0,
+  VXT_CHECK(g.dt == 0.02 && g.seed == 33 && g.topo->l_t1 == 0.012 && g.topo->l_new == 0.03 &&
+                g.solver->max_pcg_iterations == 9 && isnan(g.lambda0) &&
+                g.delta_lambda == VX_TABLE1_DELTA_LAMBDA && g.solver->stop_bond_length == 0,
             "read back as given (lambda0 NaN = the network's, stop_bond_length 0 = l_t1)");
   VXT_STATUS(vx_protocol_set_dynamics(p, (vx_dynamics)5), VX_ERR_INVALID_ARG, "bad dynamics");
   VXT_STATUS(vx_protocol_set_friction(p, 0), VX_ERR_INVALID_ARG, "friction 0");
@@ -656,7 +668,7 @@ static void test_options_setters(void)
   vx_protocol_get_options(p, &g);
   VXT_CHECK(g.dynamics == VX_DYNAMICS_QUASISTATIC && g.friction == o.friction &&
                 g.integrator_dt == o.integrator_dt &&
-                g.solver.force_tolerance == o.solver.force_tolerance &&
+                g.solver->force_tolerance == so.force_tolerance &&
                 g.delta_lambda == o.delta_lambda,
             "refused values changed nothing");
   VXT_STATUS(vx_protocol_set_tolerance(p, 1e-9), VX_OK, "tolerance 1e-9");
@@ -671,24 +683,22 @@ static void test_options_setters(void)
     vx_protocol_options_init(&g);
     VXT_STATUS(vx_protocol_get_options(p2, &g), VX_OK, "options of the loaded protocol");
     VXT_CHECK(g.dynamics == VX_DYNAMICS_OVERDAMPED && g.friction == 2e-3 &&
-                  g.integrator_dt == 5e-5 && g.solver.force_tolerance == 1e-9 &&
+                  g.integrator_dt == 5e-5 && g.solver->force_tolerance == 1e-9 &&
                   g.delta_lambda == 0.01 && g.dt == 0.02 && g.seed == 33 &&
-                  g.topo.l_t1 == 0.012 && g.solver.max_pcg_iterations == 9,
+                  g.topo->l_t1 == 0.012 && g.solver->max_pcg_iterations == 9,
               "the checkpoint keeps the values set during the run");
     VXT_STATUS(vx_protocol_step(p), VX_OK, "next step");
     VXT_STATUS(vx_protocol_step(p2), VX_OK, "next step after the restart");
     VXT_CHECK(same_state(net, n2), "and the restart is bitwise the uninterrupted run");
   }
   {
-    /* a caller compiled against 0.1 gets the 0.1 fields only */
+    /* a size of no layout: refused, nothing written */
     vx_protocol_options old;
     memset(&old, 0x5a, sizeof old);
-    old.struct_size = offsetof(vx_protocol_options, dynamics);
-    VXT_STATUS(vx_protocol_get_options(p, &old), VX_OK, "0.1 layout");
-    VXT_CHECK(old.dt == 0.02 && old.seed == 33 && *(unsigned char *)&old.dynamics == 0x5a,
-              "0.1 layout: its fields written, nothing beyond its size");
     old.struct_size = 3;
     VXT_STATUS(vx_protocol_get_options(p, &old), VX_ERR_INVALID_ARG, "unknown struct_size");
+    VXT_CHECK(old.dt != 0.02 && ((unsigned char *)&old.dt)[0] == 0x5a,
+              "unknown struct_size: nothing written");
   }
   remove("proto_opts.ckpt");
   vx_protocol_destroy(p2);
@@ -786,8 +796,7 @@ static void test_global_interval(void)
   vx_network_create_hexagonal(&n1, 8, 8, NULL);
   vx_protocol_options_init(&o);
   o.seed = 21;
-  o.global_interval = 5;
-  o.solver.force_tolerance = 1e-10;
+  o.global_interval = 5; /* the solver's default tolerance, 1e-10 */
   VXT_STATUS(vx_protocol_create(&p1, n1, &o), VX_OK, "protocol with global_interval 5");
   memset(&log, 0, sizeof log);
   log.K = 5;
@@ -827,8 +836,8 @@ static void test_global_interval(void)
   vx_network_destroy(n1);
 }
 
-/* The paper's settings, the validation of the 0.3 options, and a caller
- * compiled with the 0.2 layout (ending before global_interval). */
+/* The paper's settings, the validation of the 0.3 options, and the 0.2
+ * size (ending before global_interval) refused. */
 static void test_options_0_3(void)
 {
   vx_protocol_options o, d;
@@ -836,10 +845,16 @@ static void test_options_0_3(void)
   vx_protocol *p = NULL;
   vx_protocol_options_init_paper(&o);
   vx_protocol_options_init(&d);
-  VXT_CHECK(o.dt == 0.01 && o.solver.force_tolerance == 1e-10 && o.global_interval == 1,
-            "init_paper: dt %g, tolerance %g, global_interval %d", o.dt,
-            o.solver.force_tolerance, o.global_interval);
-  VXT_CHECK(o.delta_lambda == d.delta_lambda && o.topo.l_t1 == d.topo.l_t1 &&
+  {
+    /* the paper's tolerance is the solver's default (solver NULL) */
+    vx_solver_options so;
+    vx_solver_options_init(&so);
+    VXT_CHECK(o.dt == 0.01 && o.solver == NULL && so.force_tolerance == 1e-10 &&
+                  o.global_interval == 1,
+              "init_paper: dt %g, solver defaults (tolerance %g), global_interval %d", o.dt,
+              so.force_tolerance, o.global_interval);
+  }
+  VXT_CHECK(o.delta_lambda == d.delta_lambda && o.topo == NULL && d.topo == NULL &&
                 o.local_bond_length == d.local_bond_length,
             "init_paper keeps the other defaults");
   vx_network_create_hexagonal(&net, 4, 4, NULL);
@@ -864,25 +879,11 @@ static void test_options_0_3(void)
       VXT_CHECK(p == NULL, "%s: no protocol", bad[i].what);
     }
   }
-  /* 0.2 layout: the 0.3 fields beyond it are not read */
+  /* the 0.2 layout (of SOVERSION 0) is not one of this SOVERSION */
   vx_protocol_options_init(&o);
   o.struct_size = offsetof(vx_protocol_options, global_interval);
-  o.global_interval = -3; /* garbage beyond the 0.2 size */
-  o.local_bond_length = -1;
-  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "0.2 layout accepted");
-  if (p) {
-    vx_protocol_options q;
-    memset(&q, 0x5a, sizeof q);
-    q.struct_size = offsetof(vx_protocol_options, global_interval);
-    VXT_STATUS(vx_protocol_get_options(p, &q), VX_OK, "get_options with the 0.2 layout");
-    VXT_CHECK(((unsigned char *)&q.global_interval)[0] == 0x5a,
-              "get_options writes nothing beyond the 0.2 layout");
-    vx_protocol_options_init(&q);
-    vx_protocol_get_options(p, &q);
-    VXT_CHECK(q.global_interval == d.global_interval && q.local_bond_length == d.local_bond_length,
-              "0.2 layout: the 0.3 fields take their defaults");
-    VXT_STATUS(vx_protocol_step(p), VX_OK, "0.2 layout: a step");
-  }
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_ERR_INVALID_ARG, "0.2 size refused");
+  VXT_CHECK(p == NULL, "0.2 size: no protocol");
   vx_protocol_destroy(p);
   vx_network_destroy(net);
 }

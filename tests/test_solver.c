@@ -53,7 +53,7 @@ static void test_quadratic(void)
   int k, kmax = 0, ok = 1;
   for (k = 1; k <= 12; k++) {
     vx_network *net = noisy(10, 10, 7);
-    vx_relax_stats st;
+    vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
     vx_status r = relax(net, VX_METHOD_NEWTON, 1e-14, k, &st);
     f[k] = st.max_force;
     printf("  Newton iteration %d: f_max = %.3e (%s)\n", k, f[k], vx_status_string(r));
@@ -70,7 +70,7 @@ static void test_quadratic(void)
 static void test_30x30(void)
 {
   vx_network *ref = noisy(30, 30, 42), *net;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r = relax(ref, VX_METHOD_NEWTON, 1e-10, 0, &st);
   static const vx_method others[4] = {VX_METHOD_FIRE, VX_METHOD_FIRE2, VX_METHOD_BFGS,
                                       VX_METHOD_CG};
@@ -117,7 +117,7 @@ static void test_reuse(void)
   /* A second relaxation of the same topology reuses the analysis. */
   vx_network *net = noisy(10, 10, 3);
   vx_solver *s;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   size_t b;
   vx_solver_create(&s, NULL);
   vx_solver_relax(s, net, &st);
@@ -183,7 +183,7 @@ static void test_bad_input(void)
 static void test_not_converged(void)
 {
   vx_network *net = noisy(10, 10, 9);
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r = relax(net, VX_METHOD_FIRE, 1e-10, 50, &st);
   VXT_STATUS(r, VX_ERR_NOT_CONVERGED, "FIRE with 50 steps does not reach 1e-10");
   VXT_CHECK(strstr(vx_last_error(), "FIRE") != NULL, "message names the method: %s",
@@ -197,7 +197,7 @@ static void test_collapse(void)
   /* One bond with a large tension shrinks to zero length: no minimum at
    * finite length. The solver must say so, not claim convergence. */
   vx_network *net;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r;
   vx_network_create_hexagonal(&net, 6, 6, NULL);
   vx_network_set_tension(net, 5, 0.6);
@@ -220,7 +220,7 @@ static void test_second_collapse(void)
   vx_network *net;
   vx_solver_options o;
   vx_solver *s;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r;
   int m;
   for (m = 0; m < 2; m++) {
@@ -259,7 +259,7 @@ static void test_second_collapse(void)
 static void test_disordered_start(void)
 {
   vx_network *a = NULL, *b = NULL;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_status r = vx_network_read(&a, VX_TEST_DATA "/newton_creep.vxn");
   double d;
   VXT_STATUS(r, VX_OK, "read tests/data/newton_creep.vxn");
@@ -292,7 +292,7 @@ static void test_30x30_disordered(void)
   vx_network *a = NULL, *b = NULL;
   vx_protocol *p = NULL;
   vx_protocol_options o;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vxt_rng rng = {7};
   size_t nv, v, e, m, k;
   double *xy, *lmin, d;

@@ -188,7 +188,7 @@ static void test_options(void)
 static void test_forced_t1_reverse(void)
 {
   vx_network *net, *ref, *mid;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   vx_event ev;
   long A, B, C, D;
   size_t b = 7;
@@ -422,7 +422,7 @@ static int split_case(const vx_network *net0, size_t b, const char *what)
 static void test_split_rule(void)
 {
   vx_network *net;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   vxt_rng r = {11};
   size_t b;
   int seen[6] = {0};
@@ -496,7 +496,7 @@ static size_t crossing_bond(vx_network *net, int sx, int sy)
 static void t1_round_trip(const vx_network *net0, size_t b, const char *what)
 {
   vx_network *net;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   long A, B, C, D;
   double d;
   vx_network_clone(&net, net0);
@@ -526,7 +526,7 @@ static void auto_t1_crossing(const vx_network *net0, size_t b, const char *what)
   vx_network *net;
   vx_topology_options o;
   vx_event_counts cnt;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   int changed, round;
   vx_status st = VX_OK;
   vx_network_clone(&net, net0);
@@ -611,7 +611,7 @@ static void periodic_cases(vx_network *net, const char *box)
 static void test_periodic(void)
 {
   vx_network *net;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   vx_tensor F = {1, 0.3, 0, 1}, G = {1.05, 0.2, 0.15, 0.97};
   vx_network_create_hexagonal(&net, 6, 6, NULL);
   periodic_cases(net, "rectangular");
@@ -708,7 +708,7 @@ static void resolve(vx_network *net, const vx_topology_options *o, vxt_rng *r, i
                     vx_event_counts *cnt, vx_status *last)
 {
   int k, changed = 1;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   *last = VX_OK;
   for (k = 0; k < rounds; k++) {
     *last = relax(net, 1e-10, &rs);
@@ -891,7 +891,7 @@ static void test_collapsed_triangle(void)
 static vx_network *small_cell_network(size_t *cell)
 {
   vx_network *net;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   size_t c = 27, p;
   vx_network_create_hexagonal(&net, 8, 8, NULL);
   vx_network_set_cell_mechanics(net, c, 1.0, 0.05, 0.04);
@@ -1191,7 +1191,7 @@ static vx_network *stress_run(int nx, int ny, const vx_tensor *F, long steps, do
       net->tension[b] = 0.12 + (l - 0.12) * corr + 0.06 * sqrt(1 - corr * corr) * vxt_normal(&r);
     }
     for (round = 0; round < 50; round++) {
-      vx_relax_stats rs;
+      vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
       vx_status ts;
       st = vx_solver_relax(s, net, &rs);
       ts = vx_topology_apply(net, &o, uniform_cb, &r, (double)k, &res->cnt, &changed);

@@ -41,7 +41,7 @@ static vx_status relax(vx_network *net)
   vx_solver_options o;
   vx_solver *s;
   vx_status r;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_solver_options_init(&o);
   if ((r = vx_solver_create(&s, &o)) != VX_OK) return r;
   r = vx_solver_relax(s, net, &st);
@@ -387,7 +387,7 @@ static void run_by_hand(vx_network *net, vx_analyser **an, int na, int nsteps, r
   vx_topology_options to;
   vx_solver *solver;
   vx_solver_options so;
-  vx_relax_stats rst;
+  vx_relax_stats rst = {.struct_size = sizeof(vx_relax_stats)};
   double a = exp(-rs->dt), b = rs->sigma * sqrt(1 - a * a), t = 0;
   vx_shear_decomposition prev[8];
   int step, i;
@@ -1077,7 +1077,7 @@ static void test_protocol(void)
     vx_protocol *p;
     vx_protocol_options o;
     proto_check pc;
-    vx_observables ob;
+    vx_observables ob = {.struct_size = sizeof(vx_observables)};
     if (!net) return;
     vx_protocol_options_init(&o);
     o.seed = 5 + m;
@@ -1131,7 +1131,7 @@ static void test_rollback(void)
   vx_network *net = disordered(6, 6, 0.03, 71), *snap, *ref;
   vx_protocol *p;
   vx_analyser *a, *b;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   vx_observer_fn fn;
   void *ctx;
   vx_tensor F1 = {1.02, 0, 0, 1 / 1.02}, F2 = {1.0, 0.03, 0, 1.0};
@@ -1205,8 +1205,9 @@ static void test_protocol_retry(void)
   vx_network *net = disordered(8, 8, 0.03, 91);
   vx_protocol *p;
   vx_protocol_options o;
+  vx_topology_options to;
   proto_check c;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   vx_analyser_stats st;
   vx_event_counts cnt;
   vx_shear_decomposition d;
@@ -1215,14 +1216,16 @@ static void test_protocol_retry(void)
   o.seed = 17;
   o.delta_lambda = 0.08;
   /* frequent extrusions (docs/topology.md: a_min well below half a cell) */
-  o.topo.a_min = 0.3;
-  o.topo.l_t1 = 0.05;
-  o.topo.l_new = 0.1;
+  vx_topology_options_init(&to);
+  to.a_min = 0.3;
+  to.l_t1 = 0.05;
+  to.l_new = 0.1;
+  o.topo = &to;
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
   vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.2);
   memset(&c, 0, sizeof c);
   c.p = p;
-  c.tol = o.solver.force_tolerance;
+  c.tol = 1e-10; /* the protocol's default (solver NULL) */
   c.every = 5;
   c.a[0] = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
   VXT_STATUS(vx_protocol_attach(p, c.a[0]), VX_OK, "attach");

@@ -99,7 +99,7 @@ static void test_sizes(void)
   for (i = 0; i < 3; i++) {
     vx_network *net = NULL, *again = NULL;
     vx_solver *s = NULL;
-    vx_relax_stats stats;
+    vx_relax_stats stats = {.struct_size = sizeof(vx_relax_stats)};
     double t0 = now(), t1, t2, si, q0;
     size_t v;
     int deg3 = 1;
@@ -148,7 +148,7 @@ static void test_raw(void)
   int i;
   for (i = 0; i < 2; i++) {
     vx_network *net = NULL;
-    vx_relax_stats stats;
+    vx_relax_stats stats = {.struct_size = sizeof(vx_relax_stats)};
     int rounds;
     double t0 = now(), si, q0;
     vx_status st;

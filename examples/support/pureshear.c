@@ -99,7 +99,7 @@ static int record(fig_task *task, vx_protocol *pr, vx_analyser *an[2], double t0
                   int k)
 {
   double *row = task->result + (size_t)k * PS_NFIELD;
-  vx_observables obs;
+  vx_observables obs = {.struct_size = sizeof(vx_observables)};
   int j;
   if (vx_protocol_observables(pr, &obs) != VX_OK) return fail(task, "vx_protocol_observables");
   row[PS_T] = obs.time - t0;
@@ -129,8 +129,9 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
   vx_protocol *pr = NULL;
   vx_analyser *an[2] = {NULL, NULL};
   vx_protocol_options o;
+  vx_topology_options topo;
   vx_mechanics mech;
-  vx_observables obs;
+  vx_observables obs = {.struct_size = sizeof(vx_observables)};
   double total = p->prepare + p->shear_time + p->relax_time, t0;
   int ns = pureshear_samples(p), k, rc = 1, loaded = 0;
   (void)a;
@@ -156,8 +157,10 @@ static int realization(fig_task *task, const fig_args *a, void *vctx)
     vx_protocol_options_init(&o);
     o.dt = p->dt;
     o.delta_lambda = p->noise * mech.Lambda0;
-    o.topo.lambda0 = mech.Lambda0;
-    o.topo.delta_lambda = o.delta_lambda;
+    vx_topology_options_init(&topo);
+    topo.lambda0 = mech.Lambda0;
+    topo.delta_lambda = o.delta_lambda;
+    o.topo = &topo;
     o.seed = task->seed + 1000003UL * (unsigned long)lround(1e4 * fabs(p->rate));
     if (vx_protocol_create(&pr, net, &o) != VX_OK) {
       rc = fail(task, "vx_protocol_create");

@@ -330,7 +330,7 @@ int steady_measure(vx_protocol *pr, vx_network *net, vx_box_mode mode, double ra
   double *buf = NULL, *t, *qxx, *qxy, *uxx, *uxy, *sxx, *sxy, t0, t_p = NAN, d_xx = NAN,
          d_xy = NAN, strain0, *cnt;
   vx_analyser *dual = NULL, *sub = NULL;
-  vx_observables obs;
+  vx_observables obs = {.struct_size = sizeof(vx_observables)};
   size_t t1_p = 0;
   if (m_win < 2 * STEADY_BLOCKS) {
     fprintf(stderr, "%s: plateau window %g tau holds fewer than %d samples of %g tau\n", who,

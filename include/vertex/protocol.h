@@ -66,8 +66,8 @@ typedef struct vx_protocol_options {
   double lambda0;            /**< Mean tension Lambda0 of the OU process and of new bonds; NaN (default) means the network's vx_mechanics.Lambda0. */
   unsigned long seed;        /**< Seed of the protocol's generator (GSL mt19937). Default 1. */
   int topology;              /**< Apply T1 transitions, extrusions and divisions (1, default) or freeze the topology (0). */
-  vx_topology_options topo;  /**< Topology thresholds (see vertex/topology.h); defaults from vx_topology_options_init(). Its lambda0 and delta_lambda are not used: new bonds get the protocol's tension law N(lambda0, delta_lambda^2). */
-  vx_solver_options solver;  /**< Force balance; defaults from vx_solver_options_init(). */
+  const vx_topology_options *topo; /**< Topology thresholds (see vertex/topology.h), read (copied) by vx_protocol_create(); the struct is borrowed only for that call. NULL (default) means the defaults of vx_topology_options_init(). Its lambda0 and delta_lambda are not used: new bonds get the protocol's tension law N(lambda0, delta_lambda^2). A pointer since 0.3 (0.2 held the struct by value, so that its growth shifted this one: docs/api-stability.md). */
+  const vx_solver_options *solver; /**< Force balance options, read (copied) by vx_protocol_create(); borrowed only for that call. NULL (default) means the defaults of vx_solver_options_init(). A pointer since 0.3, as topo. */
   int record_interval;       /**< The observer is called every this many steps. Default 1. */
   int max_substep_depth;     /**< A failing step is halved up to this many times (2^depth sub-steps). Default 6. */
   int max_topology_rounds;   /**< Topology/relaxation rounds per step before giving up. Default 20. */
@@ -94,6 +94,7 @@ typedef struct vx_protocol_options {
  * @since 0.1
  */
 typedef struct vx_observables {
+  size_t struct_size;   /**< sizeof(vx_observables): set by the caller of vx_protocol_observables() (only the layout of that size is written); the library sets it in the struct observers receive. @since 0.3 */
   double time;          /**< Simulated time [tau_Lambda]; within a step the time of the current sub-step. */
   long step;            /**< Steps taken. */
   double lx;            /**< Box Lx (h = [[lx, skew], [0, ly]]). */
@@ -261,9 +262,12 @@ VX_API vx_status vx_protocol_remove_observer(vx_protocol *p, int id);
  *        loaded) with, with the changes of the setters below.
  *
  * Set @p opts->struct_size first (vx_protocol_options_init() does);
- * only the layout of that size is written: a caller compiled against the
- * 0.1 headers gets the 0.1 fields. solver.stop_bond_length is the value
- * given (0: the protocol stops relaxations at topo.l_t1).
+ * only the layout of that size is written (docs/api-stability.md).
+ * opts->topo and opts->solver are set to the protocol's own copies
+ * (read-only; valid until vx_protocol_destroy(), and they show the later
+ * changes of the setters, e.g. vx_protocol_set_tolerance()).
+ * solver->stop_bond_length is the value given (0: the protocol stops
+ * relaxations at topo->l_t1).
  * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown struct_size).
  * @since 0.3
  */
@@ -362,7 +366,10 @@ VX_API void vx_protocol_counts(const vx_protocol *p, vx_event_counts *c);
 
 /**
  * @brief Observables of the current state.
- * @return VX_OK; VX_ERR_INVALID_ARG.
+ *
+ * Set @p obs->struct_size = sizeof *obs first: only the layout of that
+ * size is written (docs/api-stability.md); nothing is written on error.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown struct_size).
  * @since 0.1
  */
 VX_API vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs);

@@ -97,7 +97,7 @@ typedef struct vx_solver_options {
  * @since 0.1
  */
 typedef struct vx_relax_stats {
-  size_t struct_size;    /**< sizeof(vx_relax_stats); set by vx_solver_relax. */
+  size_t struct_size;    /**< sizeof(vx_relax_stats): set by the caller before vx_solver_relax(), which writes only the layout of that size (docs/api-stability.md; before 0.3 the library set it and wrote the whole struct). */
   int iterations;        /**< Iterations (Newton steps or minimiser steps). */
   int factorizations;    /**< Numeric Cholesky factorizations (Newton). */
   int pcg_iterations;    /**< Preconditioned CG iterations with a lagged factor (Newton). */
@@ -140,6 +140,12 @@ VX_API void vx_solver_destroy(vx_solver *s);
 
 /**
  * @brief The options the solver was created with.
+ *
+ * Set @p opts->struct_size first (vx_solver_options_init() does): only
+ * the layout of that size is written, and nothing for an unknown size
+ * (since 0.3; before, the whole struct was written).
+ * @param[in]     s    Solver; NULL is ignored.
+ * @param[in,out] opts Options; NULL is ignored.
  * @since 0.1
  */
 VX_API void vx_solver_get_options(const vx_solver *s, vx_solver_options *opts);
@@ -160,8 +166,11 @@ VX_API vx_status vx_solver_set_tolerance(vx_solver *s, double force_tolerance);
  *
  * @param[in]     s     Solver.
  * @param[in,out] net   Network to relax.
- * @param[out]    stats Statistics (may be NULL).
- * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument); VX_ERR_NUMERIC
+ * @param[out]    stats Statistics (may be NULL); set stats->struct_size =
+ *                      sizeof *stats first: only the layout of that size
+ *                      is written.
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown
+ *         stats->struct_size: then nothing is relaxed); VX_ERR_NUMERIC
  *         (NaN/Inf in the state, or a numerical library failure, named in
  *         the message); VX_ERR_TOPOLOGY (a cell is inverted on entry);
  *         VX_ERR_NOT_CONVERGED (the reason, the iterations and the final

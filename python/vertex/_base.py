@@ -125,7 +125,22 @@ class Options:
         c = self._struct()
         self._fill_defaults(c)
         object.__setattr__(self, "_c", c)
+        # nested options are pointers in C (since 0.3: no options struct by
+        # value in another); this object owns the structs they point at
+        object.__setattr__(self, "_subs", {name: sub() for name, sub in self._nested.items()})
+        self._point()
         self.update(**fields)
+
+    def _point(self, adopt=False):
+        """Point the C struct's nested pointers at the structs of this
+        object. With ``adopt``, first copy what they point at (the C
+        library's copies after a get_options call) into them."""
+        for name, sub in self._subs.items():
+            ptr = getattr(self._c, name)
+            if adopt and ptr and ctypes.addressof(ptr.contents) != ctypes.addressof(sub._c):
+                ctypes.memmove(ctypes.addressof(sub._c), ctypes.addressof(ptr.contents),
+                               ctypes.sizeof(sub._c))
+            setattr(self._c, name, ctypes.pointer(sub._c))
 
     @classmethod
     def _fill_defaults(cls, c):
@@ -136,6 +151,7 @@ class Options:
         """A view of an existing struct (a nested options struct)."""
         obj = cls.__new__(cls)
         object.__setattr__(obj, "_c", c)
+        object.__setattr__(obj, "_subs", {})
         return obj
 
     @classmethod
@@ -164,9 +180,8 @@ class Options:
     def __getattr__(self, name):
         if name.startswith("_"):
             raise AttributeError(name)
-        nested = type(self)._nested
-        if name in nested:
-            return nested[name]._wrap(getattr(self._c, name))
+        if name in type(self)._nested:
+            return self._subs[name]
         if name not in type(self)._fields:
             raise AttributeError("%s has no option %r" % (type(self).__name__, name))
         value = getattr(self._c, name)
@@ -180,7 +195,7 @@ class Options:
         cls = type(self)
         if name in cls._nested:
             sub = cls._nested[name]
-            view = sub._wrap(getattr(self._c, name))
+            view = self._subs[name]
             if isinstance(value, dict):
                 view.update(**value)
             elif isinstance(value, sub):
@@ -211,6 +226,10 @@ class Options:
     def copy(self):
         new = type(self)()
         ctypes.memmove(ctypes.addressof(new._c), ctypes.addressof(self._c), ctypes.sizeof(self._c))
+        for name, sub in self._subs.items():
+            ctypes.memmove(ctypes.addressof(new._subs[name]._c), ctypes.addressof(sub._c),
+                           ctypes.sizeof(sub._c))
+        new._point()
         return new
 
     def __eq__(self, other):

@@ -36,7 +36,7 @@ def _find_library():
                      os.path.join(_paths.LIBDIR, _paths.SONAME)):
             if os.path.exists(cand):
                 return cand
-    return ctypes.util.find_library("vertex") or "libvertex.so.0"
+    return ctypes.util.find_library("vertex") or "libvertex.so.1"
 
 
 library_path = _find_library()
@@ -133,7 +133,9 @@ TOPOLOGY_CLASS_FN = CFUNCTYPE(c_int, c_void_p, c_void_p, c_int, c_size_t, c_size
 class VxProtocolOptions(Structure):
     _fields_ = [("struct_size", c_size_t), ("dt", c_double), ("tau", c_double),
                 ("delta_lambda", c_double), ("lambda0", c_double), ("seed", c_ulong),
-                ("topology", c_int), ("topo", VxTopologyOptions), ("solver", VxSolverOptions),
+                ("topology", c_int),
+                # pointers since 0.3 (NULL: the defaults; read at vx_protocol_create)
+                ("topo", POINTER(VxTopologyOptions)), ("solver", POINTER(VxSolverOptions)),
                 ("record_interval", c_int), ("max_substep_depth", c_int),
                 ("max_topology_rounds", c_int), ("dynamics", c_int), ("friction", c_double),
                 ("integrator_dt", c_double),
@@ -143,7 +145,8 @@ class VxProtocolOptions(Structure):
 
 
 class VxObservables(Structure):
-    _fields_ = [("time", c_double), ("step", c_long), ("lx", c_double), ("ly", c_double),
+    _fields_ = [("struct_size", c_size_t),
+                ("time", c_double), ("step", c_long), ("lx", c_double), ("ly", c_double),
                 ("skew", c_double), ("rho", c_double), ("gamma", c_double),
                 ("energy", c_double), ("stress", VxTensor), ("shear_stress", VxNematic),
                 ("counts", VxEventCounts), ("solver", VxRelaxStats), ("substeps", c_int),

@@ -55,6 +55,7 @@ def _paper_options(**fields):
     tolerance 1e-10, global balance every step), then ``fields``."""
     opts = ProtocolOptions()
     _ffi.lib.vx_protocol_options_init_paper(ctypes.byref(opts._c))
+    opts._point()  # NULL: the defaults, as the nested structs hold
     return opts.update(**fields)
 
 
@@ -85,7 +86,7 @@ class Observables:
     the phases within a step (relaxed, topology, retry)."""
 
     __slots__ = ("_c",)
-    _names = tuple(n for n, _t in _ffi.VxObservables._fields_)
+    _names = tuple(n for n, _t in _ffi.VxObservables._fields_ if n != "struct_size")
 
     def __init__(self, c):
         self._c = c
@@ -315,7 +316,7 @@ class Protocol(Resource):
 
     def observables(self):
         """Observables of the current state."""
-        o = _ffi.VxObservables()
+        o = _ffi.VxObservables(struct_size=ctypes.sizeof(_ffi.VxObservables))
         check(lib.vx_protocol_observables(self._ptr, byref(o)))
         return Observables(o)
 
@@ -332,6 +333,7 @@ class Protocol(Resource):
         """The options now (creation values plus the setters' changes)."""
         o = ProtocolOptions()
         check(lib.vx_protocol_get_options(self._ptr, byref(o._c)))
+        o._point(adopt=True)
         return o
 
     # ------------------------------------------------------------ setters

@@ -1,4 +1,5 @@
 """Force balance (vertex/solver.h): minimise W over the vertex positions."""
+import ctypes
 from ctypes import byref, c_void_p
 
 from . import _ffi
@@ -96,7 +97,7 @@ class Solver(Resource):
         """Relax ``network`` to force balance; returns RelaxStats. On
         non-convergence raises NotConvergedError (its ``stats`` attribute
         holds the statistics; the network is left at the best state found)."""
-        stats = _ffi.VxRelaxStats()
+        stats = _ffi.VxRelaxStats(struct_size=ctypes.sizeof(_ffi.VxRelaxStats))
         st = lib.vx_solver_relax(self._ptr, network._ptr, byref(stats))
         if st != 0:
             try:

@@ -53,7 +53,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   char path[512];
   vx_protocol *p = (vx_protocol *)&path; /* must be reset to NULL */
   vx_network *net = (vx_network *)&path;
-  vx_observables obs;
+  vx_observables obs = {.struct_size = sizeof(vx_observables)};
   vx_status st;
   vxf_temp_path(path, sizeof path, "ckpt", "in");
   if (vxf_write_file(path, data, size) != 0) vxf_fail("cannot write %s", path);

@@ -108,6 +108,7 @@ static void protocol_round(vx_network *net, bytes *b, int valid)
 {
   char p1[512], p2[512];
   vx_protocol_options o;
+  vx_solver_options so;
   vx_protocol *p = NULL, *q = NULL;
   vx_network *qn = NULL;
   vx_status st;
@@ -115,7 +116,9 @@ static void protocol_round(vx_network *net, bytes *b, int valid)
   vx_protocol_options_init(&o);
   o.seed = next(b);
   o.delta_lambda = VX_TABLE1_DELTA_LAMBDA;
-  o.solver.force_tolerance = 1e-9;
+  vx_solver_options_init(&so);
+  so.force_tolerance = 1e-9;
+  o.solver = &so;
   st = vx_protocol_create(&p, net, &o);
   if (st != VX_OK) {
     if (valid && st != VX_ERR_NOMEM) vxf_fail("protocol on a valid network: %s", vx_last_error());
@@ -199,7 +202,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       break;
     }
     case 3: {
-      vx_relax_stats rs;
+      vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
       st = vx_solver_relax(solver, net, &rs);
       unchanged_on_failure = 0;
       if (st != VX_OK) keeps_valid = 0;

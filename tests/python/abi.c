@@ -69,6 +69,7 @@ int main(void)
   F(vx_protocol_options, local_cell_area);
   F(vx_protocol_options, stationary_tensions);
   S(vx_observables);
+  F(vx_observables, struct_size);
   F(vx_observables, time); F(vx_observables, step); F(vx_observables, lx); F(vx_observables, ly);
   F(vx_observables, skew); F(vx_observables, rho); F(vx_observables, gamma);
   F(vx_observables, energy); F(vx_observables, stress); F(vx_observables, shear_stress);

@@ -13,7 +13,7 @@ int main(void)
   vx_network *net = NULL;
   vx_solver *solver = NULL;
   vx_solver_options opts;
-  vx_relax_stats stats;
+  vx_relax_stats stats = {.struct_size = sizeof(vx_relax_stats)};
   vx_tensor sigma;
   size_t b;
   int rc = 1;

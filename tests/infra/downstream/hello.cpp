@@ -55,6 +55,7 @@ int main()
     vx_solver_options_init(&opts);
     solver_ptr solver = make_solver(opts);
     vx_relax_stats stats;
+    stats.struct_size = sizeof stats; // the layout this program was compiled with
     check(vx_solver_relax(solver.get(), net.get(), &stats), "relax");
     vx_tensor sigma;
     check(vx_network_stress(net.get(), &sigma), "stress");

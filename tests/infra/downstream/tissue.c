@@ -13,7 +13,7 @@ int main(void)
   const vx_tensor box = {2, 0, 0, 3}; /* h: xx = Lx, xy = skew, yx = 0, yy = Ly */
   vx_network *net = NULL;
   vx_solver *solver = NULL;
-  vx_relax_stats stats;
+  vx_relax_stats stats = {.struct_size = sizeof(vx_relax_stats)};
   vx_status st;
   double shape;
   int rc = 1;
