@@ -22,6 +22,8 @@ vx_unit_tests = {
   'topology': [['test_topology.c'], [vx_test_dep_internal], 600],
   'triangles': [['test_triangles.c'], [vx_test_dep_internal], 600],
   'failure': [['test_failure.c'], [vx_test_dep], 120],
+  # docs/api-stability.md, "Options and results" (issue 17, item 4)
+  'abi': [['test_abi.c'], [vx_test_dep_internal], 120],
   # reliability (issue 9, docs/reliability.md)
   'numeric': [['test_numeric.c'], [vx_test_dep_internal], 120],
   'threads': [['test_threads.c'], [vx_test_dep, thread_dep], 120],

@@ -3,6 +3,7 @@
  * reproducibility (issue 4, acceptance 1-5). */
 #define _DEFAULT_SOURCE 1
 #include <signal.h>
+#include <stdio.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -629,6 +630,122 @@ static void test_observers(void)
   vx_network_destroy(net);
 }
 
+/* A whole file as a string (NULL on failure; the caller frees it). */
+static char *read_text(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  char *buf = NULL;
+  long n;
+  if (!f) return NULL;
+  if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0 &&
+      (buf = malloc((size_t)n + 1)) != NULL) {
+    if (fread(buf, 1, (size_t)n, f) != (size_t)n) {
+      free(buf);
+      buf = NULL;
+    } else {
+      buf[n] = 0;
+    }
+  }
+  fclose(f);
+  return buf;
+}
+
+static int write_text(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "wb");
+  int ok = f && fputs(text, f) >= 0;
+  if (f && fclose(f) != 0) ok = 0;
+  return ok;
+}
+
+/* The load status of `text` with the line starting with `key` edited:
+ * removed (repl NULL) or replaced by repl, or repl added after it
+ * (dup). */
+static vx_status load_edited(const char *text, const char *key, const char *repl, int dup)
+{
+  const char *at = strstr(text, key), *eol;
+  char *buf;
+  size_t n = strlen(text), head, lk;
+  vx_protocol *p = NULL;
+  vx_network *net = NULL;
+  vx_status st;
+  if (!at) return VX_ERR_IO;
+  eol = strchr(at, '\n');
+  head = (size_t)(at - text);
+  lk = (size_t)(eol - at) + 1;
+  buf = malloc(n + (repl ? strlen(repl) : 0) + lk + 2);
+  if (!buf) return VX_ERR_NOMEM;
+  memcpy(buf, text, head);
+  buf[head] = 0;
+  if (dup) {
+    strncat(buf, at, lk); /* the line, then it again with the rest */
+    strcat(buf, at);
+  } else {
+    if (repl) strcat(buf, repl);
+    strcat(buf, eol + 1);
+  }
+  st = write_text("proto_edit.ckpt", buf) ? vx_protocol_load(&p, &net, "proto_edit.ckpt")
+                                          : VX_ERR_IO;
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+  free(buf);
+  remove("proto_edit.ckpt");
+  return st;
+}
+
+/* Checkpoint formats (docs/file-format.md, "Checkpoints"): a format 3
+ * file of 0.3.0 still loads, and its restart saved again (format 4, the
+ * field table) is bitwise the run from the format 3 file; format 4 has
+ * one "key = value" line per field, and a file that lacks a field, has
+ * one twice or one the table does not know is refused. */
+static void test_checkpoint_formats(void)
+{
+  const char *v3 = VX_TEST_DATA "/checkpoint-v3.ckpt";
+  vx_protocol *p1 = NULL, *p2 = NULL;
+  vx_network *n1 = NULL, *n2 = NULL;
+  vx_protocol_options g;
+  char *text = NULL;
+  VXT_STATUS(vx_protocol_load(&p1, &n1, v3), VX_OK, "format 3 (0.3.0) loads");
+  if (!p1) return;
+  vx_protocol_options_init(&g);
+  vx_protocol_get_options(p1, &g);
+  /* make_seeds' simple2x2: seed 3, DeltaLambda 0.1, 5 steps of 0.01 */
+  VXT_CHECK(g.seed == 3 && g.delta_lambda == 0.1 && g.solver->stop_bond_length == 0 &&
+                g.global_interval == 1 && vx_protocol_time(p1) == 0.05,
+            "format 3: seed %lu, delta_lambda %g, time %g as written", g.seed, g.delta_lambda,
+            vx_protocol_time(p1));
+  VXT_STATUS(vx_protocol_save(p1, "proto_v4.ckpt"), VX_OK, "saved again (format 4)");
+  VXT_STATUS(vx_protocol_load(&p2, &n2, "proto_v4.ckpt"), VX_OK, "format 4 loads");
+  if (p2) {
+    int k, ok = 1;
+    for (k = 0; k < 10 && ok; k++)
+      ok = vx_protocol_step(p1) == VX_OK && vx_protocol_step(p2) == VX_OK;
+    VXT_CHECK(ok && same_state(n1, n2), "10 steps from format 3 and from format 4: bitwise equal");
+  }
+  text = read_text("proto_v4.ckpt");
+  VXT_CHECK(text && strncmp(text, "libvertex-checkpoint 4\n", 23) == 0 &&
+                strstr(text, "\nsolver.stop_bond_length = ") && strstr(text, "\ntopo.l_t1 = ") &&
+                strstr(text, "\ncounts.splits = "),
+            "format 4: one key = value line per field");
+  if (text) {
+    VXT_STATUS(load_edited(text, "solver.stop_bond_length =", NULL, 0), VX_ERR_FORMAT,
+               "a field missing");
+    VXT_CHECK(strstr(vx_last_error(), "'solver.stop_bond_length' is missing") != NULL,
+              "named: %s", vx_last_error());
+    VXT_STATUS(load_edited(text, "seed =", NULL, 1), VX_ERR_FORMAT, "a field twice");
+    VXT_STATUS(load_edited(text, "seed =", "sead = 3\n", 0), VX_ERR_FORMAT, "an unknown field");
+    VXT_STATUS(load_edited(text, "seed =", "seed 3\n", 0), VX_ERR_FORMAT, "no '='");
+    VXT_STATUS(load_edited(text, "tau =", "tau = 0x1p+1\n", 0), VX_OK,
+               "a changed value is still a valid file");
+  }
+  free(text);
+  remove("proto_v4.ckpt");
+  vx_protocol_destroy(p1);
+  vx_protocol_destroy(p2);
+  vx_network_destroy(n1);
+  vx_network_destroy(n2);
+}
+
 /* Options read back, and the setters of what may change during a run:
  * validated (a refused value changes nothing), visible in
  * vx_protocol_get_options, kept by checkpoints. */
@@ -933,6 +1050,7 @@ static const vxt_case cases[] = {
     VXT_CASE(test_global_interval),
     VXT_CASE(test_options_0_1),
     VXT_CASE(test_checkpoint_stop_bond_length),
+    VXT_CASE(test_checkpoint_formats),
     VXT_CASE(test_substep_time),
     VXT_CASE(test_observers),
     VXT_CASE(test_options_setters),

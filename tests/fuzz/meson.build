@@ -11,7 +11,7 @@
 vx_fuzz_util = static_library('vxfuzzutil', 'fuzzutil.c', dependencies: [m_dep])
 # target: inputs of its seed corpus that must be accepted (all the seeds
 # written by make_seeds; the fuzzer's additions may be rejected)
-vx_fuzz_targets = {'network': 4, 'checkpoint': 3, 'ops': 4}
+vx_fuzz_targets = {'network': 4, 'checkpoint': 9, 'ops': 4}
 vx_fuzz_corpus = meson.current_source_dir() / 'corpus'
 
 # libFuzzer supplies main(): probe with a target instead of the usual main.
