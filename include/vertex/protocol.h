@@ -163,8 +163,9 @@ VX_API void vx_protocol_options_init(vx_protocol_options *opts);
 /**
  * @brief Fill @p opts with the paper's method: the documented defaults of
  *        vx_protocol_options_init() except a fixed step dt = 0.01, the
- *        force tolerance 1e-10 and a force balance of the whole network at
- *        every step (global_interval = 1). The reference of the speed
+ *        force tolerance 1e-10 (solver NULL: the solver's default is the
+ *        paper's) and a force balance of the whole network at every step
+ *        (global_interval = 1). The reference of the speed
  *        against accuracy chart (docs/performance.md).
  * @param[out] opts Options; NULL is ignored.
  * @since 0.3
