@@ -264,6 +264,7 @@ static int record(row *r, double step, double L, double lam, const vx_network *n
     free(g);
   }
   for (k = 0; k < 2; k++) {
+    r->d[k].struct_size = sizeof r->d[k];
     if (vx_analyser_cumulative(an[k], &r->d[k]) != VX_OK) {
       fprintf(stderr, "fig2: vx_analyser_cumulative: %s\n", vx_last_error());
       return -1;

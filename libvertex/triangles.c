@@ -243,11 +243,21 @@ vx_status vx_analyser_rearrange(vx_analyser *a, const vx_network *net, vx_rearra
   return vx__rearrange(a, net, cls);
 }
 
-vx_status vx_analyser_cumulative(const vx_analyser *a, vx_shear_decomposition *d)
+/* The layouts of the analyser's results of this SOVERSION
+ * (vx__layout_size): append the size of the current one before a field
+ * is added. */
+static const size_t vx__decomposition_layouts[] = {sizeof(vx_shear_decomposition)};
+static const size_t vx__analyser_stats_layouts[] = {sizeof(vx_analyser_stats)};
+
+vx_status vx_analyser_cumulative(const vx_analyser *a, vx_shear_decomposition *out)
 {
+  vx_shear_decomposition dd, *d = &dd;
   const vx__sums *s;
   int i;
-  if (!a || !d) return vx__fail(VX_ERR_INVALID_ARG, "vx_analyser_cumulative: NULL argument");
+  if (!a || !out) return vx__fail(VX_ERR_INVALID_ARG, "vx_analyser_cumulative: NULL argument");
+  if (vx__layout_size(out->struct_size, vx__decomposition_layouts, 1) == 0)
+    return vx__result_out("vx_analyser_cumulative", "vx_shear_decomposition", out, out,
+                          vx__decomposition_layouts, 1);
   s = &a->s;
   memset(d, 0, sizeof *d);
   d->time = s->time;
@@ -284,7 +294,8 @@ vx_status vx_analyser_cumulative(const vx_analyser *a, vx_shear_decomposition *d
     if (i == 0) d->residual.xx = s->total[0] - parts;
     else d->residual.xy = s->total[1] - parts;
   }
-  return VX_OK;
+  return vx__result_out("vx_analyser_cumulative", "vx_shear_decomposition", out, d,
+                        vx__decomposition_layouts, 1);
 }
 
 vx_status vx_analyser_mean_elongation(vx_analyser *a, const vx_network *net, vx_nematic *q)
@@ -303,8 +314,8 @@ vx_status vx_analyser_mean_elongation(vx_analyser *a, const vx_network *net, vx_
 vx_status vx_analyser_statistics(const vx_analyser *a, vx_analyser_stats *s)
 {
   if (!a || !s) return vx__fail(VX_ERR_INVALID_ARG, "vx_analyser_statistics: NULL argument");
-  *s = a->st;
-  return VX_OK;
+  return vx__result_out("vx_analyser_statistics", "vx_analyser_stats", s, &a->st,
+                        vx__analyser_stats_layouts, 1);
 }
 
 size_t vx_analyser_triangle_count(const vx_analyser *a) { return a ? a->geom.ntri : 0; }

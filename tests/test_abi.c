@@ -10,6 +10,7 @@
 #include "testutil.h"
 #include "vertex/protocol.h"
 #include "vertex/solver.h"
+#include "vertex/triangulation.h"
 
 #define GUARD 0x5a
 
@@ -213,11 +214,51 @@ static void test_solver_get_options(void)
   vx_solver_destroy(s);
 }
 
+/* The analyser's results: only a known layout, nothing for another size. */
+static void test_analyser_results(void)
+{
+  vx_network *net = NULL;
+  vx_analyser *a = NULL;
+  struct {
+    vx_shear_decomposition d;
+    unsigned char after[32];
+  } rd;
+  struct {
+    vx_analyser_stats s;
+    unsigned char after[32];
+  } rs;
+  VXT_STATUS(vx_network_create_hexagonal(&net, 4, 4, NULL), VX_OK, "network");
+  if (!net) return;
+  VXT_STATUS(vx_analyser_create(&a, VX_TRIANGULATION_DUAL, net), VX_OK, "analyser");
+  if (!a) goto done;
+  memset(&rd, GUARD, sizeof rd);
+  rd.d.struct_size = 7;
+  VXT_STATUS(vx_analyser_cumulative(a, &rd.d), VX_ERR_INVALID_ARG, "cumulative, struct_size 7");
+  VXT_CHECK(all_guard((unsigned char *)&rd.d + sizeof(size_t), sizeof rd - sizeof(size_t)),
+            "cumulative, bad size: nothing written");
+  rd.d.struct_size = sizeof rd.d;
+  VXT_STATUS(vx_analyser_cumulative(a, &rd.d), VX_OK, "cumulative");
+  /* nothing has happened since creation: every cumulative term is 0 */
+  VXT_CHECK(rd.d.total.xx == 0 && rd.d.t1.xy == 0 && all_guard(rd.after, sizeof rd.after),
+            "cumulative written (zero shear at creation), nothing after the struct");
+  memset(&rs, GUARD, sizeof rs);
+  rs.s.struct_size = sizeof rs.s + 1;
+  VXT_STATUS(vx_analyser_statistics(a, &rs.s), VX_OK, "statistics, a larger (newer) size");
+  VXT_CHECK(rs.s.triangles > 0 && rs.s.rollbacks == 0 && rs.s.struct_size == sizeof rs.s + 1 &&
+                all_guard(rs.after, sizeof rs.after),
+            "statistics: %zu triangles; the caller's struct_size and the tail untouched",
+            rs.s.triangles);
+done:
+  vx_analyser_destroy(a);
+  vx_network_destroy(net);
+}
+
 static const vxt_case cases[] = {
     VXT_CASE(test_layout_rule),
     VXT_CASE(test_relax_stats),
     VXT_CASE(test_protocol_structs),
     VXT_CASE(test_solver_get_options),
+    VXT_CASE(test_analyser_results),
 };
 
 int main(int argc, char **argv)

@@ -152,7 +152,7 @@ static void scenario(run_result *r, const char *dir)
   vx_protocol *p = NULL, *p2 = NULL;
   vx_protocol_options o;
   vx_event_counts ec;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   vx_nematic q;
   char ckpt[512], netf[512], vtkf[512], series[512], pvd[600];
   vx_status st;

@@ -36,7 +36,7 @@ static void *run(void *arg)
   vx_analyser *a = NULL;
   vx_protocol_options o;
   vx_event_counts c;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   int k;
   vx_protocol_options_init(&o);
   o.seed = j->seed;

@@ -112,7 +112,7 @@ static vx_analyser *make(vx_triangulation k, const vx_network *net, vx_integrati
 
 static vx_shear_decomposition cum(const vx_analyser *a)
 {
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   vx_analyser_cumulative(a, &d);
   return d;
 }
@@ -278,7 +278,7 @@ static void test_tiling(void)
     double lx, ly, sk, qmax = 0;
     vx_nematic Q;
     vx_triangle t;
-    vx_analyser_stats s;
+    vx_analyser_stats s = {.struct_size = sizeof(vx_analyser_stats)};
     vx_network_box(hex, &lx, &ly, &sk);
     /* dual: one triangle per vertex = 2 per cell (Euler on the torus);
      * subcellular: one per cell side = 6 per hexagon */
@@ -574,7 +574,7 @@ static vx_shear_decomposition affine_run(vx_triangulation k, const vx_network *n
   vx_analyser_options o;
   vx_analyser *a;
   vx_network *c;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   vx_analyser_options_init(&o);
   o.integration = scheme;
   o.gauss_points = pts;
@@ -910,7 +910,7 @@ static void test_frames_t1(void)
     VXT_STATUS(fs.st, VX_OK, "frames fed");
     for (k = 0; k < 2; k++) {
       vx_shear_decomposition a = cum(c[k]), b = cum(fs.a[k]), r = cum(fs.a[k + 2]);
-      vx_analyser_stats st;
+      vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
       double rx, ry, dev = 0;
       vx_analyser_statistics(fs.a[k], &st);
       printf("# frames (every 10 steps, box %d) %s: V~ (%.6f %.6f) box (%.6f %.6f) residual %.1e "
@@ -987,8 +987,8 @@ static void test_frames_division_extrusion(void)
   for (k = 0; k < 2; k++) {
     vx_analyser *a = make(kinds[k], f0, VX_INTEGRATION_GAUSS, 100);
     vx_analyser *b = make(kinds[k], f0, VX_INTEGRATION_GAUSS, 100);
-    vx_shear_decomposition d, d0, e;
-    vx_analyser_stats st;
+    vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)}, d0 = d, e = d;
+    vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
     long lin[4] = {daughters[0], mother, daughters[1], mother}, bad[2] = {daughters[0], mother};
     VXT_STATUS(vx_analyser_feed_frame(a, f1, 1.0, NULL, 0), VX_OK, "frame with lineage from the log");
     d = cum(a);
@@ -1098,7 +1098,7 @@ static void test_protocol(void)
               pc.steps, pc.max_dev);
     for (k = 0; k < 2; k++) {
       vx_shear_decomposition d = cum(pc.a[k]);
-      vx_analyser_stats st;
+      vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
       vx_event_counts c;
       vx_analyser_statistics(pc.a[k], &st);
       vx_protocol_counts(p, &c);
@@ -1135,8 +1135,8 @@ static void test_rollback(void)
   vx_observer_fn fn;
   void *ctx;
   vx_tensor F1 = {1.02, 0, 0, 1 / 1.02}, F2 = {1.0, 0.03, 0, 1.0};
-  vx_shear_decomposition da, db;
-  vx_analyser_stats st;
+  vx_shear_decomposition da = {.struct_size = sizeof(vx_shear_decomposition)}, db = da;
+  vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
   if (!net) return;
   VXT_STATUS(vx_protocol_create(&p, net, NULL), VX_OK, "protocol");
   a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
@@ -1208,9 +1208,9 @@ static void test_protocol_retry(void)
   vx_topology_options to;
   proto_check c;
   vx_observables ob = {.struct_size = sizeof(vx_observables)};
-  vx_analyser_stats st;
+  vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
   vx_event_counts cnt;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   if (!net) return;
   vx_protocol_options_init(&o);
   o.seed = 17;
@@ -1262,7 +1262,7 @@ static void test_errors(void)
   vx_network *net = disordered(4, 4, 0.03, 81), *c;
   vx_analyser *a = NULL, *f;
   vx_analyser_options o;
-  vx_shear_decomposition d0, d1;
+  vx_shear_decomposition d0 = {.struct_size = sizeof(vx_shear_decomposition)}, d1 = d0;
   vx_nematic q;
   if (!net) return;
   VXT_STATUS(vx_analyser_create(NULL, VX_TRIANGULATION_DUAL, net), VX_ERR_INVALID_ARG, "NULL out");

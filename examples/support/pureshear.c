@@ -104,7 +104,7 @@ static int record(fig_task *task, vx_protocol *pr, vx_analyser *an[2], double t0
   if (vx_protocol_observables(pr, &obs) != VX_OK) return fail(task, "vx_protocol_observables");
   row[PS_T] = obs.time - t0;
   for (j = 0; j < 2; j++) {
-    vx_shear_decomposition d;
+    vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
     int base = j == 0 ? PS_DUAL : PS_SUB;
     if (vx_analyser_cumulative(an[j], &d) != VX_OK) return fail(task, "vx_analyser_cumulative");
     put_nematic(row, base + PS_TOTAL, d.total);

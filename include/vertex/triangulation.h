@@ -137,6 +137,7 @@ typedef struct vx_analyser_options {
  * @since 0.1
  */
 typedef struct vx_shear_decomposition {
+  size_t struct_size;              /**< sizeof(vx_shear_decomposition): set by the caller of vx_analyser_cumulative(), which writes only the layout of that size (docs/api-stability.md). @since 0.3 */
   double time;                     /**< Time of the last update [tau_Lambda] (the time given to the feeding call; for the protocol, its time at that call). */
   vx_nematic total;                /**< Cumulative large-scale shear V~. */
   vx_nematic elongation;           /**< Cumulative cell-shape term DQ/Dt = (Q now - Q at creation) + cumulative corotational term. */
@@ -159,6 +160,7 @@ typedef struct vx_shear_decomposition {
  * @since 0.1
  */
 typedef struct vx_analyser_stats {
+  size_t struct_size;         /**< sizeof(vx_analyser_stats): set by the caller of vx_analyser_statistics(), which writes only the layout of that size (docs/api-stability.md). @since 0.3 */
   size_t continuous_updates;  /**< Continuous updates integrated (advance, relaxations, frame intervals). */
   size_t t1_updates;          /**< Topology jumps attributed to T1. */
   size_t extrusion_updates;   /**< Topology jumps attributed to extrusion. */
@@ -319,8 +321,10 @@ VX_API vx_status vx_protocol_attach(vx_protocol *p, vx_analyser *a);
 /**
  * @brief The cumulative decomposition since creation.
  * @param[in]  a Analyser.
- * @param[out] d Filled.
- * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument).
+ * @param[out] d Filled; set d->struct_size = sizeof *d first (only the
+ *               layout of that size is written).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown struct_size:
+ *         nothing written).
  * @since 0.1
  */
 VX_API vx_status vx_analyser_cumulative(const vx_analyser *a, vx_shear_decomposition *d);
@@ -341,8 +345,10 @@ VX_API vx_status vx_analyser_mean_elongation(vx_analyser *a, const vx_network *n
 /**
  * @brief Counters (see ::vx_analyser_stats).
  * @param[in]  a Analyser.
- * @param[out] s Filled.
- * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument).
+ * @param[out] s Filled; set s->struct_size = sizeof *s first (only the
+ *               layout of that size is written).
+ * @return VX_OK; VX_ERR_INVALID_ARG (NULL argument, unknown struct_size:
+ *         nothing written).
  * @since 0.1
  */
 VX_API vx_status vx_analyser_statistics(const vx_analyser *a, vx_analyser_stats *s);

@@ -168,7 +168,7 @@ class VxAnalyserOptions(Structure):
 
 
 class VxShearDecomposition(Structure):
-    _fields_ = [("time", c_double), ("total", VxNematic), ("elongation", VxNematic),
+    _fields_ = [("struct_size", c_size_t), ("time", c_double), ("total", VxNematic), ("elongation", VxNematic),
                 ("t1", VxNematic), ("division", VxNematic), ("extrusion", VxNematic),
                 ("correlation", VxNematic), ("rotation_elongation", VxNematic),
                 ("growth_elongation", VxNematic), ("corotation", VxNematic),
@@ -178,7 +178,7 @@ class VxShearDecomposition(Structure):
 
 class VxAnalyserStats(Structure):
     _fields_ = [(name, c_size_t) for name in (
-        "continuous_updates", "t1_updates", "extrusion_updates", "division_updates",
+        "struct_size", "continuous_updates", "t1_updates", "extrusion_updates", "division_updates",
         "mixed_updates", "rollbacks", "rebases", "inverted", "max_inverted", "triangles")]
 
 

@@ -144,7 +144,7 @@ class Analyser(Resource):
 
     def cumulative(self):
         """The cumulative ShearDecomposition since creation."""
-        d = _ffi.VxShearDecomposition()
+        d = _ffi.VxShearDecomposition(struct_size=ctypes.sizeof(_ffi.VxShearDecomposition))
         check(lib.vx_analyser_cumulative(self._ptr, byref(d)))
         return ShearDecomposition(d)
 
@@ -156,7 +156,7 @@ class Analyser(Resource):
 
     def statistics(self):
         """The AnalyserStats counters."""
-        s = _ffi.VxAnalyserStats()
+        s = _ffi.VxAnalyserStats(struct_size=ctypes.sizeof(_ffi.VxAnalyserStats))
         check(lib.vx_analyser_statistics(self._ptr, byref(s)))
         return AnalyserStats(s)
 

@@ -84,6 +84,7 @@ int main(void)
   F(vx_analyser_options, frame_substeps); F(vx_analyser_options, fine_strain);
   F(vx_analyser_options, max_fine_substeps);
   S(vx_shear_decomposition);
+  F(vx_shear_decomposition, struct_size);
   F(vx_shear_decomposition, time); F(vx_shear_decomposition, total);
   F(vx_shear_decomposition, elongation); F(vx_shear_decomposition, t1);
   F(vx_shear_decomposition, division); F(vx_shear_decomposition, extrusion);
@@ -93,6 +94,7 @@ int main(void)
   F(vx_shear_decomposition, rotation); F(vx_shear_decomposition, residual);
   F(vx_shear_decomposition, inverted_shear);
   S(vx_analyser_stats);
+  F(vx_analyser_stats, struct_size);
   F(vx_analyser_stats, continuous_updates); F(vx_analyser_stats, t1_updates);
   F(vx_analyser_stats, extrusion_updates); F(vx_analyser_stats, division_updates);
   F(vx_analyser_stats, mixed_updates); F(vx_analyser_stats, rollbacks);
