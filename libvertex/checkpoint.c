@@ -270,10 +270,11 @@ static vx_status vx__cp_read_keys(vx_reader *r, long version, vx__cp_record *rec
   memset(seen, 0, sizeof seen);
   for (;;) {
     if (!vx__read_token(r))
-      return r->tok[0] ? VX_ERR_FORMAT
-                       : vx__fail(VX_ERR_FORMAT, "line %ld: expected a field or 'rng', found end "
-                                                 "of file",
-                                  r->line);
+      /* before the end: the reader's own error (a NUL byte, a long token) */
+      return r->p < r->end ? VX_ERR_FORMAT
+                           : vx__fail(VX_ERR_FORMAT, "line %ld: expected a field or 'rng', "
+                                                     "found end of file",
+                                      r->line);
     if (strcmp(r->tok, "rng") == 0) break;
     for (i = 0; i < VX_CP_NFIELDS; i++)
       if (vx__cp_in(&vx__cp_fields[i], version) && strcmp(vx__cp_fields[i].key, r->tok) == 0)

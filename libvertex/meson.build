@@ -27,6 +27,7 @@ vx_sources = files(
   'topology_edit.c',
   'topology_ops.c',
   'protocol.c',
+  'protocol_options.c',
   'checkpoint.c',
   'triangles.c',
   'triangles_shape.c',

@@ -73,6 +73,13 @@ struct vx_protocol {
 /* The checks of vx_protocol_create() on options of the current layout
  * whose topo and solver point at full structs (not NULL). */
 vx_status vx__protocol_validate(const vx_protocol_options *o);
+
+/* The options of vx_protocol_create() (opts may be NULL: the defaults) in
+ * the current layout, with the nested options copied into *to and *so
+ * (their defaults for NULL) and o->topo, o->solver pointing at them;
+ * VX_ERR_INVALID_ARG for a struct_size of no layout (protocol_options.c). */
+vx_status vx__protocol_options_take(const vx_protocol_options *opts, vx_protocol_options *o,
+                                    vx_topology_options *to, vx_solver_options *so);
 vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol_options *o);
 
 #endif
