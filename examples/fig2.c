@@ -60,7 +60,7 @@ typedef struct {
 static int trial(scene *sc, const vx_network *start, double lam, vx_network **out, double *len)
 {
   vx_network *t = NULL;
-  vx_relax_stats rs;
+  vx_relax_stats rs = {.struct_size = sizeof(vx_relax_stats)};
   vx_status st;
   *out = NULL;
   if ((st = vx_network_clone(&t, start)) != VX_OK ||
@@ -264,6 +264,7 @@ static int record(row *r, double step, double L, double lam, const vx_network *n
     free(g);
   }
   for (k = 0; k < 2; k++) {
+    r->d[k].struct_size = sizeof r->d[k];
     if (vx_analyser_cumulative(an[k], &r->d[k]) != VX_OK) {
       fprintf(stderr, "fig2: vx_analyser_cumulative: %s\n", vx_last_error());
       return -1;

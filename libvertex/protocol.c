@@ -12,7 +12,6 @@
 #include <stddef.h>
 #include <string.h>
 
-#define VX_DEFAULT_SUBSTEP_DEPTH 6
 /* max_topology_rounds = 0: this many rounds per cell of the network, and
  * at least VX_MIN_TOPOLOGY_ROUNDS. A cascade of T1s (each new bond
  * collapsing again in the relaxation after it) takes one round per merge:
@@ -21,130 +20,8 @@
  * (docs/reliability.md, "Cascades of T1s"). */
 #define VX_TOPOLOGY_ROUNDS_PER_CELL 8
 #define VX_MIN_TOPOLOGY_ROUNDS 20
-/* the far field is balanced every this many steps (vertex/protocol.h) */
-#define VX_DEFAULT_GLOBAL_INTERVAL 1
-#define VX_DEFAULT_LOCAL_BOND 0.1 /* sqrt(A0) */
-#define VX_DEFAULT_LOCAL_AREA 0.1 /* A0 */
-#define VX_PAPER_FORCE_TOL 1e-10  /* K A0^{3/2}, the paper's method */
-#define VX_DEFAULT_FRICTION 1e-3
 /* integrator_dt = 0: this fraction of xi / (K A0) (vertex/protocol.h) */
 #define VX_AUTO_STEP_FRACTION 0.1
-
-void vx_protocol_options_init(vx_protocol_options *o)
-{
-  if (!o) return;
-  memset(o, 0, sizeof *o);
-  o->struct_size = sizeof *o;
-  o->dt = VX_TABLE1_DT;
-  o->tau = VX_TABLE1_TAU;
-  o->delta_lambda = VX_TABLE1_DELTA_LAMBDA;
-  o->lambda0 = NAN;
-  o->seed = 1;
-  o->topology = 1;
-  vx_topology_options_init(&o->topo);
-  vx_solver_options_init(&o->solver);
-  o->record_interval = 1;
-  o->max_substep_depth = VX_DEFAULT_SUBSTEP_DEPTH;
-  o->max_topology_rounds = 0; /* automatic: vx__topology_round_limit */
-  o->dynamics = VX_DYNAMICS_QUASISTATIC;
-  o->friction = VX_DEFAULT_FRICTION;
-  o->integrator_dt = 0;
-  o->global_interval = VX_DEFAULT_GLOBAL_INTERVAL;
-  o->local_bond_length = VX_DEFAULT_LOCAL_BOND;
-  o->local_cell_area = VX_DEFAULT_LOCAL_AREA;
-  o->stationary_tensions = 0;
-}
-
-void vx_protocol_options_init_paper(vx_protocol_options *o)
-{
-  if (!o) return;
-  vx_protocol_options_init(o);
-  o->dt = VX_TABLE1_DT;
-  o->solver.force_tolerance = VX_PAPER_FORCE_TOL;
-  o->global_interval = 1;
-}
-
-/* The layouts callers may have been compiled with (docs/api-stability.md):
- * 0.1 ends before `dynamics`, 0.2 before `global_interval`. */
-static size_t vx__options_known_size(size_t n)
-{
-  const size_t size_0_1 = offsetof(vx_protocol_options, dynamics);
-  const size_t size_0_2 = offsetof(vx_protocol_options, global_interval);
-  if (n == size_0_1 || n == size_0_2) return n;
-  return n >= sizeof(vx_protocol_options) ? sizeof(vx_protocol_options) : 0;
-}
-
-/* The checks shared by the options and the setters of values that may
- * change during a run. */
-static vx_status vx__check_delta_lambda(double dl)
-{
-  if (!(dl >= 0) || !isfinite(dl))
-    return vx__fail(VX_ERR_INVALID_ARG, "protocol delta_lambda = %g must be finite and >= 0", dl);
-  return VX_OK;
-}
-
-static vx_status vx__check_dynamics(vx_dynamics d)
-{
-  if (d != VX_DYNAMICS_QUASISTATIC && d != VX_DYNAMICS_OVERDAMPED)
-    return vx__fail(VX_ERR_INVALID_ARG, "unknown dynamics %d", (int)d);
-  return VX_OK;
-}
-
-static vx_status vx__check_friction(double xi)
-{
-  if (!(xi > 0) || !isfinite(xi))
-    return vx__fail(VX_ERR_INVALID_ARG, "friction = %g must be finite and > 0", xi);
-  return VX_OK;
-}
-
-static vx_status vx__check_integrator_dt(double h)
-{
-  if (!(h >= 0) || !isfinite(h))
-    return vx__fail(VX_ERR_INVALID_ARG, "integrator_dt = %g must be finite and >= 0", h);
-  return VX_OK;
-}
-
-vx_status vx__protocol_validate(const vx_protocol_options *o)
-{
-  vx_status st;
-  if (o->struct_size < sizeof(vx_protocol_options))
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_protocol_options.struct_size is %zu, expected %zu: call "
-                    "vx_protocol_options_init()",
-                    o->struct_size, sizeof(vx_protocol_options));
-  if (!(o->dt > 0) || !isfinite(o->dt))
-    return vx__fail(VX_ERR_INVALID_ARG, "protocol dt = %g must be finite and > 0", o->dt);
-  if (!(o->tau > 0) || !isfinite(o->tau))
-    return vx__fail(VX_ERR_INVALID_ARG, "protocol tau = %g must be finite and > 0", o->tau);
-  if (isinf(o->lambda0))
-    return vx__fail(VX_ERR_INVALID_ARG, "protocol lambda0 must be finite (or NaN for default)");
-  if (o->record_interval < 1)
-    return vx__fail(VX_ERR_INVALID_ARG, "record_interval = %d must be >= 1", o->record_interval);
-  if (o->max_substep_depth < 0 || o->max_substep_depth > 20)
-    return vx__fail(VX_ERR_INVALID_ARG, "max_substep_depth = %d must be in [0, 20]",
-                    o->max_substep_depth);
-  if (o->max_topology_rounds < 0)
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "max_topology_rounds = %d must be >= 0 (0: automatic)",
-                    o->max_topology_rounds);
-  if (o->global_interval < 1)
-    return vx__fail(VX_ERR_INVALID_ARG, "global_interval = %d must be >= 1", o->global_interval);
-  if (!(o->local_bond_length > 0) || !isfinite(o->local_bond_length))
-    return vx__fail(VX_ERR_INVALID_ARG, "local_bond_length = %g must be finite and > 0",
-                    o->local_bond_length);
-  if (!(o->local_cell_area >= 0) || !isfinite(o->local_cell_area))
-    return vx__fail(VX_ERR_INVALID_ARG, "local_cell_area = %g must be finite and >= 0",
-                    o->local_cell_area);
-  if (o->stationary_tensions != 0 && o->stationary_tensions != 1)
-    return vx__fail(VX_ERR_INVALID_ARG, "stationary_tensions = %d must be 0 or 1",
-                    o->stationary_tensions);
-  if ((st = vx__check_dynamics(o->dynamics)) != VX_OK ||
-      (st = vx__check_friction(o->friction)) != VX_OK ||
-      (st = vx__check_integrator_dt(o->integrator_dt)) != VX_OK ||
-      (st = vx__check_delta_lambda(o->delta_lambda)) != VX_OK)
-    return st;
-  return vx__topology_options_validate(&o->topo);
-}
 
 static vx_status vx__ou_apply(vx_network *net, double lambda0, double dl, double dt, double tau,
                               const vx_random *noise);
@@ -157,6 +34,10 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   p = vx__calloc(1, sizeof *p);
   if (!p) return vx__fail(VX_ERR_NOMEM, "out of memory allocating a protocol");
   p->opt = *o;
+  p->topo_opt = *o->topo;
+  p->solver_opt = *o->solver;
+  p->opt.topo = &p->topo_opt;
+  p->opt.solver = &p->solver_opt;
   p->net = net;
   p->lambda0 = isnan(o->lambda0) ? net->mech.Lambda0 : o->lambda0;
   p->mode = VX_BOX_FIXED;
@@ -172,9 +53,9 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
   {
     /* a bond collapsing below the T1 threshold stops the relaxation: the
      * topology step merges it (paper App. A) */
-    vx_solver_options so = o->solver;
-    if (o->topology && o->topo.l_t1 > 0 && so.stop_bond_length == 0)
-      so.stop_bond_length = o->topo.l_t1;
+    vx_solver_options so = p->solver_opt;
+    if (o->topology && p->topo_opt.l_t1 > 0 && so.stop_bond_length == 0)
+      so.stop_bond_length = p->topo_opt.l_t1;
     st = vx_solver_create(&p->solver, &so);
   }
   if (st != VX_OK) {
@@ -188,21 +69,13 @@ vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol
 vx_status vx_protocol_create(vx_protocol **out, vx_network *net, const vx_protocol_options *opts)
 {
   vx_protocol_options o;
+  vx_topology_options to;
+  vx_solver_options so;
   vx_status st;
   if (!out) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: out is NULL");
   *out = NULL;
   if (!net) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_create: network is NULL");
-  if (opts) {
-    /* an older layout: its fields are taken, the later ones keep their
-     * defaults */
-    size_t n = vx__options_known_size(opts->struct_size);
-    if (n == 0) return vx__protocol_validate(opts);
-    vx_protocol_options_init(&o);
-    memcpy((char *)&o + sizeof o.struct_size, (const char *)opts + sizeof o.struct_size,
-           n - sizeof o.struct_size);
-  } else {
-    vx_protocol_options_init(&o);
-  }
+  if ((st = vx__protocol_options_take(opts, &o, &to, &so)) != VX_OK) return st;
   if ((st = vx__protocol_validate(&o)) != VX_OK) return st;
   if ((st = vx_network_check(net)) != VX_OK) return st;
   if ((st = vx__protocol_new(out, net, &o)) != VX_OK) return st;
@@ -251,63 +124,6 @@ vx_status vx_protocol_set_schedule(vx_protocol *p, vx_schedule_fn fn, void *ctx)
   if (!p) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_set_schedule: protocol is NULL");
   p->schedule = fn;
   p->schedule_ctx = ctx;
-  return VX_OK;
-}
-
-/* The status of a setter: a NULL protocol, else the check of the value. */
-static vx_status vx__setter(const vx_protocol *p, const char *fn, vx_status check)
-{
-  return p ? check : vx__fail(VX_ERR_INVALID_ARG, "%s: protocol is NULL", fn);
-}
-
-vx_status vx_protocol_set_delta_lambda(vx_protocol *p, double dl)
-{
-  vx_status st = vx__setter(p, "vx_protocol_set_delta_lambda", vx__check_delta_lambda(dl));
-  if (st == VX_OK) p->opt.delta_lambda = dl;
-  return st;
-}
-
-vx_status vx_protocol_set_dynamics(vx_protocol *p, vx_dynamics dynamics)
-{
-  vx_status st = vx__setter(p, "vx_protocol_set_dynamics", vx__check_dynamics(dynamics));
-  if (st == VX_OK) p->opt.dynamics = dynamics;
-  return st;
-}
-
-vx_status vx_protocol_set_friction(vx_protocol *p, double friction)
-{
-  vx_status st = vx__setter(p, "vx_protocol_set_friction", vx__check_friction(friction));
-  if (st == VX_OK) p->opt.friction = friction;
-  return st;
-}
-
-vx_status vx_protocol_set_integrator_dt(vx_protocol *p, double h)
-{
-  vx_status st = vx__setter(p, "vx_protocol_set_integrator_dt", vx__check_integrator_dt(h));
-  if (st == VX_OK) p->opt.integrator_dt = h;
-  return st;
-}
-
-vx_status vx_protocol_set_tolerance(vx_protocol *p, double tol)
-{
-  vx_status st = vx__setter(p, "vx_protocol_set_tolerance",
-                            p ? vx_solver_set_tolerance(p->solver, tol) : VX_OK);
-  if (st == VX_OK) p->opt.solver.force_tolerance = tol;
-  return st;
-}
-
-vx_status vx_protocol_get_options(const vx_protocol *p, vx_protocol_options *opts)
-{
-  size_t n;
-  if (!p || !opts) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_get_options: NULL argument");
-  n = vx__options_known_size(opts->struct_size);
-  if (n == 0)
-    return vx__fail(VX_ERR_INVALID_ARG,
-                    "vx_protocol_get_options: opts.struct_size is %zu, expected %zu: call "
-                    "vx_protocol_options_init() first",
-                    opts->struct_size, sizeof *opts);
-  /* only the layout the caller was compiled with (docs/api-stability.md) */
-  memcpy((char *)opts + sizeof n, (const char *)&p->opt + sizeof n, n - sizeof n);
   return VX_OK;
 }
 
@@ -396,6 +212,7 @@ void vx_protocol_timing(const vx_protocol *p, double *tensions, double *box, dou
 static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int full)
 {
   memset(o, 0, sizeof *o);
+  o->struct_size = sizeof *o;
   o->time = p->time;
   o->step = p->step;
   o->lx = p->net->h[0];
@@ -430,9 +247,15 @@ static void vx__fill_obs(const vx_protocol *p, vx_observables *o, int full)
 
 vx_status vx_protocol_observables(const vx_protocol *p, vx_observables *obs)
 {
+  /* the layouts of vx_observables of this SOVERSION (vx__layout_size):
+   * append the size of the current one before a field is added */
+  static const size_t layouts[] = {sizeof(vx_observables)};
+  vx_observables o;
   if (!p || !obs) return vx__fail(VX_ERR_INVALID_ARG, "vx_protocol_observables: NULL argument");
-  vx__fill_obs(p, obs, 1);
-  return VX_OK;
+  if (vx__layout_size(obs->struct_size, layouts, 1) == 0)
+    return vx__result_out("vx_protocol_observables", "vx_observables", obs, obs, layouts, 1);
+  vx__fill_obs(p, &o, 1);
+  return vx__result_out("vx_protocol_observables", "vx_observables", obs, &o, layouts, 1);
 }
 
 /* Call every observer; the first error aborts. The observables are only
@@ -536,7 +359,9 @@ static vx_status vx__box_step(vx_protocol *p, double dt)
 static vx_status vx__relax(vx_protocol *p)
 {
   double t0 = vx__now();
-  vx_status st = vx_solver_relax(p->solver, p->net, &p->last_stats);
+  vx_status st;
+  p->last_stats.struct_size = sizeof p->last_stats;
+  st = vx_solver_relax(p->solver, p->net, &p->last_stats);
   p->t_solver += vx__now() - t0;
   p->last_relaxations++;
   return st;
@@ -566,7 +391,7 @@ static vx_status vx__on_class(void *ctx, const vx_network *net, vx_event_class c
  * of the protocol (paper App. A), whatever opt.topo says about it. */
 static vx_status vx__topology_round(vx_protocol *p, int *changed)
 {
-  vx_topology_options o = p->opt.topo;
+  vx_topology_options o = p->topo_opt;
   vx_status st;
   o.lambda0 = p->lambda0;
   o.delta_lambda = p->opt.delta_lambda;
@@ -592,8 +417,8 @@ static vx_status vx__overdamped_substep(vx_protocol *p, double dt, double t_end)
     double adv, t0 = vx__now();
     int stopped, changed;
     st = vx__overdamped_integrate(p->net, p->opt.friction, h, left,
-                                  p->opt.topology ? p->opt.topo.l_t1 : 0,
-                                  p->opt.topology ? p->opt.topo.a_min : 0, &adv, &stopped,
+                                  p->opt.topology ? p->topo_opt.l_t1 : 0,
+                                  p->opt.topology ? p->topo_opt.a_min : 0, &adv, &stopped,
                                   &p->last_stats);
     p->t_solver += vx__now() - t0;
     p->last_relaxations++;

@@ -41,7 +41,7 @@ static vx_status relax(vx_network *net)
   vx_solver_options o;
   vx_solver *s;
   vx_status r;
-  vx_relax_stats st;
+  vx_relax_stats st = {.struct_size = sizeof(vx_relax_stats)};
   vx_solver_options_init(&o);
   if ((r = vx_solver_create(&s, &o)) != VX_OK) return r;
   r = vx_solver_relax(s, net, &st);
@@ -112,7 +112,7 @@ static vx_analyser *make(vx_triangulation k, const vx_network *net, vx_integrati
 
 static vx_shear_decomposition cum(const vx_analyser *a)
 {
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   vx_analyser_cumulative(a, &d);
   return d;
 }
@@ -278,7 +278,7 @@ static void test_tiling(void)
     double lx, ly, sk, qmax = 0;
     vx_nematic Q;
     vx_triangle t;
-    vx_analyser_stats s;
+    vx_analyser_stats s = {.struct_size = sizeof(vx_analyser_stats)};
     vx_network_box(hex, &lx, &ly, &sk);
     /* dual: one triangle per vertex = 2 per cell (Euler on the torus);
      * subcellular: one per cell side = 6 per hexagon */
@@ -387,7 +387,7 @@ static void run_by_hand(vx_network *net, vx_analyser **an, int na, int nsteps, r
   vx_topology_options to;
   vx_solver *solver;
   vx_solver_options so;
-  vx_relax_stats rst;
+  vx_relax_stats rst = {.struct_size = sizeof(vx_relax_stats)};
   double a = exp(-rs->dt), b = rs->sigma * sqrt(1 - a * a), t = 0;
   vx_shear_decomposition prev[8];
   int step, i;
@@ -574,7 +574,7 @@ static vx_shear_decomposition affine_run(vx_triangulation k, const vx_network *n
   vx_analyser_options o;
   vx_analyser *a;
   vx_network *c;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   vx_analyser_options_init(&o);
   o.integration = scheme;
   o.gauss_points = pts;
@@ -910,7 +910,7 @@ static void test_frames_t1(void)
     VXT_STATUS(fs.st, VX_OK, "frames fed");
     for (k = 0; k < 2; k++) {
       vx_shear_decomposition a = cum(c[k]), b = cum(fs.a[k]), r = cum(fs.a[k + 2]);
-      vx_analyser_stats st;
+      vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
       double rx, ry, dev = 0;
       vx_analyser_statistics(fs.a[k], &st);
       printf("# frames (every 10 steps, box %d) %s: V~ (%.6f %.6f) box (%.6f %.6f) residual %.1e "
@@ -987,8 +987,8 @@ static void test_frames_division_extrusion(void)
   for (k = 0; k < 2; k++) {
     vx_analyser *a = make(kinds[k], f0, VX_INTEGRATION_GAUSS, 100);
     vx_analyser *b = make(kinds[k], f0, VX_INTEGRATION_GAUSS, 100);
-    vx_shear_decomposition d, d0, e;
-    vx_analyser_stats st;
+    vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)}, d0 = d, e = d;
+    vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
     long lin[4] = {daughters[0], mother, daughters[1], mother}, bad[2] = {daughters[0], mother};
     VXT_STATUS(vx_analyser_feed_frame(a, f1, 1.0, NULL, 0), VX_OK, "frame with lineage from the log");
     d = cum(a);
@@ -1077,7 +1077,7 @@ static void test_protocol(void)
     vx_protocol *p;
     vx_protocol_options o;
     proto_check pc;
-    vx_observables ob;
+    vx_observables ob = {.struct_size = sizeof(vx_observables)};
     if (!net) return;
     vx_protocol_options_init(&o);
     o.seed = 5 + m;
@@ -1098,7 +1098,7 @@ static void test_protocol(void)
               pc.steps, pc.max_dev);
     for (k = 0; k < 2; k++) {
       vx_shear_decomposition d = cum(pc.a[k]);
-      vx_analyser_stats st;
+      vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
       vx_event_counts c;
       vx_analyser_statistics(pc.a[k], &st);
       vx_protocol_counts(p, &c);
@@ -1131,12 +1131,12 @@ static void test_rollback(void)
   vx_network *net = disordered(6, 6, 0.03, 71), *snap, *ref;
   vx_protocol *p;
   vx_analyser *a, *b;
-  vx_observables ob;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
   vx_observer_fn fn;
   void *ctx;
   vx_tensor F1 = {1.02, 0, 0, 1 / 1.02}, F2 = {1.0, 0.03, 0, 1.0};
-  vx_shear_decomposition da, db;
-  vx_analyser_stats st;
+  vx_shear_decomposition da = {.struct_size = sizeof(vx_shear_decomposition)}, db = da;
+  vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
   if (!net) return;
   VXT_STATUS(vx_protocol_create(&p, net, NULL), VX_OK, "protocol");
   a = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
@@ -1205,24 +1205,27 @@ static void test_protocol_retry(void)
   vx_network *net = disordered(8, 8, 0.03, 91);
   vx_protocol *p;
   vx_protocol_options o;
+  vx_topology_options to;
   proto_check c;
-  vx_observables ob;
-  vx_analyser_stats st;
+  vx_observables ob = {.struct_size = sizeof(vx_observables)};
+  vx_analyser_stats st = {.struct_size = sizeof(vx_analyser_stats)};
   vx_event_counts cnt;
-  vx_shear_decomposition d;
+  vx_shear_decomposition d = {.struct_size = sizeof(vx_shear_decomposition)};
   if (!net) return;
   vx_protocol_options_init(&o);
   o.seed = 17;
   o.delta_lambda = 0.08;
   /* frequent extrusions (docs/topology.md: a_min well below half a cell) */
-  o.topo.a_min = 0.3;
-  o.topo.l_t1 = 0.05;
-  o.topo.l_new = 0.1;
+  vx_topology_options_init(&to);
+  to.a_min = 0.3;
+  to.l_t1 = 0.05;
+  to.l_new = 0.1;
+  o.topo = &to;
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
   vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.2);
   memset(&c, 0, sizeof c);
   c.p = p;
-  c.tol = o.solver.force_tolerance;
+  c.tol = 1e-10; /* the protocol's default (solver NULL) */
   c.every = 5;
   c.a[0] = make(VX_TRIANGULATION_DUAL, net, VX_INTEGRATION_GAUSS, 1);
   VXT_STATUS(vx_protocol_attach(p, c.a[0]), VX_OK, "attach");
@@ -1259,7 +1262,7 @@ static void test_errors(void)
   vx_network *net = disordered(4, 4, 0.03, 81), *c;
   vx_analyser *a = NULL, *f;
   vx_analyser_options o;
-  vx_shear_decomposition d0, d1;
+  vx_shear_decomposition d0 = {.struct_size = sizeof(vx_shear_decomposition)}, d1 = d0;
   vx_nematic q;
   if (!net) return;
   VXT_STATUS(vx_analyser_create(NULL, VX_TRIANGULATION_DUAL, net), VX_ERR_INVALID_ARG, "NULL out");
