@@ -514,6 +514,38 @@ static vx_status vx__hex_ground_side(const vx_mechanics *m, double *side)
   return VX_OK;
 }
 
+/* The edge mm -> nn with image shift (sx, sy) of the hexagonal
+ * construction, in *edge: the reverse of an existing bond nn -> mm with the
+ * opposite shift, or else a new bond of the given tension. adj: the (up to
+ * three) bonds at each vertex, -1 where there is none yet. */
+static vx_status vx__hex_edge(vx_network *net, int *adj, int mm, int nn, int sx, int sy,
+                              double tension, int *edge)
+{
+  int q, b, qm, qn;
+  for (q = 0; q < 3 && adj[3 * mm + q] >= 0; q++) {
+    b = adj[3 * mm + q];
+    if (net->bond_v[2 * b] == nn && net->bond_v[2 * b + 1] == mm &&
+        net->bond_k[2 * b] == -sx && net->bond_k[2 * b + 1] == -sy) {
+      *edge = VX_EDGE(b, 1);
+      return VX_OK;
+    }
+  }
+  b = (int)net->nb++;
+  net->bond_v[2 * b] = mm;
+  net->bond_v[2 * b + 1] = nn;
+  net->bond_k[2 * b] = sx;
+  net->bond_k[2 * b + 1] = sy;
+  net->tension[b] = tension;
+  for (qm = 0; qm < 3 && adj[3 * mm + qm] >= 0; qm++) {}
+  for (qn = 0; qn < 3 && adj[3 * nn + qn] >= 0; qn++) {}
+  if (qm == 3 || qn == 3)
+    return vx__fail(VX_ERR_TOPOLOGY, "hexagonal construction: vertex of degree > 3");
+  adj[3 * mm + qm] = b;
+  adj[3 * nn + qn] = b;
+  *edge = VX_EDGE(b, 0);
+  return VX_OK;
+}
+
 vx_status vx_network_create_hexagonal(vx_network **out, int nx, int ny, const vx_mechanics *mech)
 {
   /* Integer lattice: x in units of w/2 = (sqrt 3/2) a, y in units of a/2.
@@ -582,37 +614,12 @@ vx_status vx_network_create_hexagonal(vx_network **out, int nx, int ny, const vx
       }
       net->cell_start[c] = 6 * c;
       for (k = 0; k < 6; k++) {
-        int kn = (k + 1) % 6, mm = v[k], nn = v[kn], q, e = -1;
-        /* image shift of the edge mm -> nn */
+        int kn = (k + 1) % 6;
+        /* image shift of the edge v[k] -> v[kn] */
         int sx = ((X[kn] - wx[kn]) - (X[k] - wx[k])) / px;
         int sy = ((Y[kn] - wy[kn]) - (Y[k] - wy[k])) / py;
-        /* an existing bond nn -> mm with the opposite shift? */
-        for (q = 0; q < 3 && adj[3 * mm + q] >= 0; q++) {
-          int b = adj[3 * mm + q];
-          if (net->bond_v[2 * b] == nn && net->bond_v[2 * b + 1] == mm &&
-              net->bond_k[2 * b] == -sx && net->bond_k[2 * b + 1] == -sy) {
-            e = VX_EDGE(b, 1);
-            break;
-          }
-        }
-        if (e < 0) {
-          int b = (int)net->nb++, qm, qn;
-          net->bond_v[2 * b] = mm;
-          net->bond_v[2 * b + 1] = nn;
-          net->bond_k[2 * b] = sx;
-          net->bond_k[2 * b + 1] = sy;
-          net->tension[b] = m.Lambda0;
-          for (qm = 0; qm < 3 && adj[3 * mm + qm] >= 0; qm++) {}
-          for (qn = 0; qn < 3 && adj[3 * nn + qn] >= 0; qn++) {}
-          if (qm == 3 || qn == 3) {
-            st = vx__fail(VX_ERR_TOPOLOGY, "hexagonal construction: vertex of degree > 3");
-            goto fail;
-          }
-          adj[3 * mm + qm] = b;
-          adj[3 * nn + qn] = b;
-          e = VX_EDGE(b, 0);
-        }
-        net->cell_edge[6 * c + k] = e;
+        st = vx__hex_edge(net, adj, v[k], v[kn], sx, sy, m.Lambda0, &net->cell_edge[6 * c + k]);
+        if (st != VX_OK) goto fail;
       }
       net->cK[c] = m.K;
       net->cA0[c] = m.A0;

@@ -38,12 +38,67 @@
  * round-off, ~1e-16 |W|). */
 #define VX_OD_ENERGY_RISE 1e-9
 
+/* T_max = max |Lambda| + 2 max Gamma * max perimeter, with 20% margin for
+ * the perimeters growing during the call: the bound on the total line
+ * tension of any bond that the short-bond step uses. */
+static double vx__od_tension_bound(const vx_network *net)
+{
+  double lam = 0, gam = 0, per = 0;
+  size_t i, c;
+  for (i = 0; i < net->nb; i++)
+    if (fabs(net->tension[i]) > lam) lam = fabs(net->tension[i]);
+  for (c = 0; c < net->nc; c++) {
+    double G = net->cGamma ? net->cGamma[c] : net->mech.Gamma, A, L;
+    vx__cell_area_perimeter(net, c, &A, &L);
+    if (G > gam) gam = G;
+    if (L > per) per = L;
+  }
+  return lam + 2.0 * gam * 1.2 * per;
+}
+
+/* Euler step number k of length hk from the positions with energy *W and
+ * gradient g: moves the vertices by -hk/xi g and leaves the new energy in
+ * *W, its gradient in g and the smallest cell area in *amin. A cell that
+ * inverts or an energy that rises (the step is above the stability limit)
+ * restores the positions (xold: scratch of 2 nv) and fails. */
+static vx_status vx__od_euler_step(vx_network *net, double *g, double *xold, double hk,
+                                   double friction, long k, double *W, double *amin)
+{
+  size_t n = 2 * net->nv, i, cmin = 0;
+  double c = hk / friction, Wnew;
+  memcpy(xold, net->pos, n * sizeof(double));
+  for (i = 0; i < n; i++) net->pos[i] -= c * g[i];
+  *amin = vx__min_area(net, &cmin);
+  if (!(*amin > 0)) {
+    memcpy(net->pos, xold, n * sizeof(double));
+    return vx__fail(VX_ERR_NUMERIC,
+                    "overdamped dynamics blew up: cell %zu (id %ld) inverted at Euler step %ld "
+                    "(h = %g, friction xi = %g, h/xi = %g); explicit Euler needs "
+                    "h < 2 xi / lambda_max (docs/protocol.md): reduce integrator_dt",
+                    cmin, net->cid[cmin], k, hk, friction, c);
+  }
+  Wnew = vx__energy_gradient(net, g);
+  if (Wnew - *W > VX_OD_ENERGY_RISE * (1 + fabs(*W))) {
+    /* at fixed parameters a stable gradient step never raises W: the
+     * step is above the stability limit of the stiffest mode */
+    memcpy(net->pos, xold, n * sizeof(double));
+    return vx__fail(VX_ERR_NUMERIC,
+                    "overdamped dynamics blew up: W rose by %.3g in Euler step %ld "
+                    "(h = %g, friction xi = %g, h/xi = %g): above the stability limit "
+                    "h < 2 xi / lambda_max of explicit Euler (docs/protocol.md): reduce "
+                    "integrator_dt",
+                    Wnew - *W, k, hk, friction, c);
+  }
+  *W = Wnew;
+  return VX_OK;
+}
+
 vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, double duration,
                                    double l_stop, double a_stop, double *advanced, int *stopped,
                                    vx_relax_stats *stats)
 {
-  size_t n = 2 * net->nv, i, cmin = 0, c_;
-  double *g = NULL, *xold = NULL, W = 0, amin, t = 0, lmin, Tmax = 0, lam = 0, gam = 0, per = 0;
+  size_t n = 2 * net->nv, cmin = 0;
+  double *g = NULL, *xold = NULL, W = 0, amin, t = 0, lmin, Tmax = 0;
   double t0 = vx__now();
   long k = 0;
   vx_status st = VX_OK;
@@ -79,20 +134,10 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
     goto out;
   }
   if (a_stop > 0 && amin < a_stop) a_stop = 0;
-  /* T_max = max |Lambda| + 2 max Gamma * max perimeter, with 20% margin for
-   * the perimeters growing during the call */
-  for (i = 0; i < net->nb; i++)
-    if (fabs(net->tension[i]) > lam) lam = fabs(net->tension[i]);
-  for (c_ = 0; c_ < net->nc; c_++) {
-    double G = net->cGamma ? net->cGamma[c_] : net->mech.Gamma, A, L;
-    vx__cell_area_perimeter(net, c_, &A, &L);
-    if (G > gam) gam = G;
-    if (L > per) per = L;
-  }
-  Tmax = lam + 2.0 * gam * 1.2 * per;
+  Tmax = vx__od_tension_bound(net);
   W = vx__energy_gradient(net, g);
   while (t < duration) {
-    double fm = vx__max_force(net->nv, g), hk = h, left = duration - t, Wnew, c;
+    double fm = vx__max_force(net->nv, g), hk = h, left = duration - t;
     int last = 0;
     if (!isfinite(fm) || !isfinite(W)) {
       st = vx__fail(VX_ERR_NUMERIC,
@@ -112,34 +157,9 @@ vx_status vx__overdamped_integrate(vx_network *net, double friction, double h, d
       hk = left;
       last = 1;
     }
-    c = hk / friction;
-    memcpy(xold, net->pos, n * sizeof(double));
-    for (i = 0; i < n; i++) net->pos[i] -= c * g[i];
     k++;
-    amin = vx__min_area(net, &cmin);
-    if (!(amin > 0)) {
-      st = vx__fail(VX_ERR_NUMERIC,
-                    "overdamped dynamics blew up: cell %zu (id %ld) inverted at Euler step %ld "
-                    "(h = %g, friction xi = %g, h/xi = %g); explicit Euler needs "
-                    "h < 2 xi / lambda_max (docs/protocol.md): reduce integrator_dt",
-                    cmin, net->cid[cmin], k, hk, friction, c);
-      memcpy(net->pos, xold, n * sizeof(double));
-      goto out;
-    }
-    Wnew = vx__energy_gradient(net, g);
-    if (Wnew - W > VX_OD_ENERGY_RISE * (1 + fabs(W))) {
-      /* at fixed parameters a stable gradient step never raises W: the
-       * step is above the stability limit of the stiffest mode */
-      st = vx__fail(VX_ERR_NUMERIC,
-                    "overdamped dynamics blew up: W rose by %.3g in Euler step %ld "
-                    "(h = %g, friction xi = %g, h/xi = %g): above the stability limit "
-                    "h < 2 xi / lambda_max of explicit Euler (docs/protocol.md): reduce "
-                    "integrator_dt",
-                    Wnew - W, k, hk, friction, c);
-      memcpy(net->pos, xold, n * sizeof(double));
-      goto out;
-    }
-    W = Wnew;
+    st = vx__od_euler_step(net, g, xold, hk, friction, k, &W, &amin);
+    if (st != VX_OK) goto out;
     t = last ? duration : t + hk;
     rs.iterations++;
     lmin = vx__min_bond_length(net, NULL);

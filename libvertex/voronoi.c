@@ -193,6 +193,56 @@ static void vx__qhull_message(const char *buf, size_t size, char *out, size_t ca
   out[end - beg] = 0;
 }
 
+/* The Delaunay triangle of the replicated seeds id[0..2] (indices into
+ * pts, base and img), in canonical form in *tri; *keep = 0 (and nothing
+ * written) unless one of its vertices is a central seed. Ordered
+ * counter-clockwise; VX_ERR_NOT_CONVERGED when it is not certified at this
+ * margin. */
+static vx_status vx__delaunay_triangle(const vx__voronoi *v, double margin, const coordT *pts,
+                                       const size_t *base, const int *img, size_t id[3],
+                                       vx__dtri *tri, int *keep)
+{
+  size_t bs[3];
+  int sx[3], sy[3], central = 0, r;
+  double u[2], rad, o, cxy[2];
+  const double *p0, *p1, *p2;
+  *keep = 0;
+  for (r = 0; r < 3; r++)
+    if (id[r] < v->n) central = 1;
+  if (!central) return VX_OK;
+  p0 = pts + 2 * id[0];
+  p1 = pts + 2 * id[1];
+  p2 = pts + 2 * id[2];
+  o = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+  if (o == 0)
+    return vx__fail(VX_ERR_NUMERIC, "Qhull returned a flat Delaunay triangle (seeds %zu, "
+                                    "%zu, %zu collinear)",
+                    base[id[0]], base[id[1]], base[id[2]]);
+  if (o < 0) { /* counter-clockwise */
+    size_t tmp = id[1];
+    id[1] = id[2];
+    id[2] = tmp;
+    p1 = pts + 2 * id[1];
+    p2 = pts + 2 * id[2];
+  }
+  /* certificate: the circumcircle lies inside the replicated region, so no
+   * periodic seed outside it can be inside the circle */
+  vx__circumcentre(p0, p1, p2, u, &rad);
+  cxy[0] = p0[0] + u[0];
+  cxy[1] = p0[1] + u[1];
+  if (!(cxy[0] - rad >= -margin && cxy[0] + rad <= v->lx + margin && cxy[1] - rad >= -margin &&
+        cxy[1] + rad <= v->ly + margin))
+    return VX_ERR_NOT_CONVERGED;
+  for (r = 0; r < 3; r++) {
+    bs[r] = base[id[r]];
+    sx[r] = img[2 * id[r]];
+    sy[r] = img[2 * id[r] + 1];
+  }
+  vx__canonical(bs, sx, sy, tri);
+  *keep = 1;
+  return VX_OK;
+}
+
 /* Run Qhull on the replicated points; collect the triangles with a vertex
  * in the box. Returns VX_OK, or VX_ERR_NOT_CONVERGED when a triangle is not
  * certified at this margin (retry with a larger one). */
@@ -244,10 +294,9 @@ static vx_status vx__delaunay(const vx__voronoi *v, double margin, vx__dtri **tr
     } else {
       st = VX_OK;
       FORALLfacets {
-        size_t id[3], bs[3];
-        int sx[3], sy[3], k = 0, central = 0, r;
-        double u[2], rad, o, cxy[2];
-        const double *p0, *p1, *p2;
+        size_t id[3];
+        int k = 0, keep;
+        vx__dtri tri;
         if (facet->upperdelaunay) continue;
         FOREACHvertex_(facet->vertices) {
           int pid = qh_pointid(qh, vertex->point);
@@ -255,36 +304,9 @@ static vx_status vx__delaunay(const vx__voronoi *v, double margin, vx__dtri **tr
           k++;
         }
         if (k != 3 || id[0] == SIZE_MAX || id[1] == SIZE_MAX || id[2] == SIZE_MAX) continue;
-        for (r = 0; r < 3; r++)
-          if (id[r] < v->n) central = 1;
-        if (!central) continue;
-        p0 = pts + 2 * id[0];
-        p1 = pts + 2 * id[1];
-        p2 = pts + 2 * id[2];
-        o = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
-        if (o == 0) {
-          st = vx__fail(VX_ERR_NUMERIC, "Qhull returned a flat Delaunay triangle (seeds %zu, "
-                                        "%zu, %zu collinear)",
-                        base[id[0]], base[id[1]], base[id[2]]);
-          break;
-        }
-        if (o < 0) { /* counter-clockwise */
-          size_t tmp = id[1];
-          id[1] = id[2];
-          id[2] = tmp;
-          p1 = pts + 2 * id[1];
-          p2 = pts + 2 * id[2];
-        }
-        /* certificate: the circumcircle lies inside the replicated region,
-         * so no periodic seed outside it can be inside the circle */
-        vx__circumcentre(p0, p1, p2, u, &rad);
-        cxy[0] = p0[0] + u[0];
-        cxy[1] = p0[1] + u[1];
-        if (!(cxy[0] - rad >= -margin && cxy[0] + rad <= v->lx + margin &&
-              cxy[1] - rad >= -margin && cxy[1] + rad <= v->ly + margin)) {
-          st = VX_ERR_NOT_CONVERGED;
-          break;
-        }
+        st = vx__delaunay_triangle(v, margin, pts, base, img, id, &tri, &keep);
+        if (st != VX_OK) break;
+        if (!keep) continue;
         if (nt == cap) {
           vx__dtri *q = vx__realloc_array(t, 2 * cap, sizeof *t);
           if (!q) {
@@ -294,12 +316,7 @@ static vx_status vx__delaunay(const vx__voronoi *v, double margin, vx__dtri **tr
           t = q;
           cap *= 2;
         }
-        for (r = 0; r < 3; r++) {
-          bs[r] = base[id[r]];
-          sx[r] = img[2 * id[r]];
-          sy[r] = img[2 * id[r] + 1];
-        }
-        vx__canonical(bs, sx, sy, &t[nt++]);
+        t[nt++] = tri;
       }
     }
   }
