@@ -401,32 +401,39 @@ vx_status vx__continuum_check_common(const vx_continuum_model *m, vx_box_mode mo
 
 /* ---- public model functions --------------------------------------- */
 
-vx_status vx_continuum_rearrangement(vx_nematic *r, const vx_continuum_model *model, vx_nematic q)
+vx_status vx__continuum_enter(const void *out, const char *out_name,
+                              const vx_continuum_model *model, vx__cmodel *c, const char *fn)
 {
-  static const char fn[] = "vx_continuum_rearrangement";
-  vx__cmodel c;
   vx_status st;
-  if (!r) return vx__fail(VX_ERR_INVALID_ARG, "%s: r is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
+  if (!out) return vx__fail(VX_ERR_INVALID_ARG, "%s: %s is NULL", fn, out_name);
+  if ((st = vx__continuum_check_model(model, fn)) != VX_OK) return st;
+  if (c) vx__continuum_prepare(c, model);
+  return VX_OK;
+}
+
+/* A public formula of q on one model (f: vx__continuum_r or
+ * vx__continuum_sigma) into *out, named out_name in the messages. */
+static vx_status vx__continuum_of_q(vx_nematic *out, const char *out_name,
+                                    const vx_continuum_model *model, vx_nematic q,
+                                    void (*f)(const vx__cmodel *, double, double, double *, double *),
+                                    const char *fn)
+{
+  vx__cmodel c;
+  vx_status st = vx__continuum_enter(out, out_name, model, &c, fn);
   if (st == VX_OK) st = vx__continuum_check_q(q, fn, "q");
   if (st != VX_OK) return st;
-  vx__continuum_prepare(&c, model);
-  vx__continuum_r(&c, q.xx, q.xy, &r->xx, &r->xy);
+  f(&c, q.xx, q.xy, &out->xx, &out->xy);
   return VX_OK;
+}
+
+vx_status vx_continuum_rearrangement(vx_nematic *r, const vx_continuum_model *model, vx_nematic q)
+{
+  return vx__continuum_of_q(r, "r", model, q, vx__continuum_r, "vx_continuum_rearrangement");
 }
 
 vx_status vx_continuum_stress(vx_nematic *sigma, const vx_continuum_model *model, vx_nematic q)
 {
-  static const char fn[] = "vx_continuum_stress";
-  vx__cmodel c;
-  vx_status st;
-  if (!sigma) return vx__fail(VX_ERR_INVALID_ARG, "%s: sigma is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK) st = vx__continuum_check_q(q, fn, "q");
-  if (st != VX_OK) return st;
-  vx__continuum_prepare(&c, model);
-  vx__continuum_sigma(&c, q.xx, q.xy, &sigma->xx, &sigma->xy);
-  return VX_OK;
+  return vx__continuum_of_q(sigma, "sigma", model, q, vx__continuum_sigma, "vx_continuum_stress");
 }
 
 vx_status vx_continuum_stress_magnitude(double *magnitude, const vx_continuum_model *model,
@@ -435,13 +442,11 @@ vx_status vx_continuum_stress_magnitude(double *magnitude, const vx_continuum_mo
   static const char fn[] = "vx_continuum_stress_magnitude";
   vx__cmodel c;
   vx_status st;
-  if (!magnitude) return vx__fail(VX_ERR_INVALID_ARG, "%s: magnitude is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
+  st = vx__continuum_enter(magnitude, "magnitude", model, &c, fn);
   if (st != VX_OK) return st;
   if (!isfinite(q) || q < 0.0)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: q = %g must be finite and >= 0", fn, q);
   if (!isfinite(dphi)) return vx__fail(VX_ERR_INVALID_ARG, "%s: dphi = %g is not finite", fn, dphi);
-  vx__continuum_prepare(&c, model);
   *magnitude = vx__continuum_sigma_magnitude(&c, q, dphi);
   return VX_OK;
 }

@@ -178,25 +178,35 @@ static vx_status vx__fit_model(vx_continuum_fit_result *result, vx_continuum_mod
   return st;
 }
 
-static vx_status vx__check_counts(size_t n, size_t p, const char *fn)
+/* The free parameters of a fit with n residuals: the list of mask, checked
+ * against allowed as vx__param_list does, and fewer than the residuals. */
+static vx_status vx__free_params(unsigned long mask, unsigned long allowed, const char *why,
+                                 size_t n, vx_continuum_param *params, size_t *p, const char *fn)
 {
-  if (n <= p)
+  vx_status st = vx__param_list(mask, allowed, why, params, p, fn);
+  if (st != VX_OK) return st;
+  if (n <= *p)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "%s: %zu residuals for %zu free parameters: need more residuals than "
                     "parameters",
-                    fn, n, p);
+                    fn, n, *p);
   return VX_OK;
 }
 
-/* The fit options (copied into o with their defaults) and the data's
- * struct_size against the size this library knows (init: the data's
- * _init function, named in the message). */
-static vx_status vx__check_fit_data(const vx_continuum_fit_options *opts,
-                                    vx_continuum_fit_options *o, size_t data_size,
-                                    size_t expected, const char *init, const char *fn)
+/* The checks a fit of one data struct starts with: result and data given,
+ * the fit options (copied into o with their defaults) and the data's
+ * struct_size (data_size, read by the caller where data is not NULL)
+ * against the size this library knows (init: the data's _init function,
+ * named in the message). */
+static vx_status vx__check_fit_data(const vx_continuum_fit_result *result, const void *data,
+                                    size_t data_size, size_t expected, const char *init,
+                                    const vx_continuum_fit_options *opts,
+                                    vx_continuum_fit_options *o, const char *fn)
 {
-  vx_status st = vx__check_fit_options(opts, o, fn);
-  if (st != VX_OK) return st;
+  vx_status st;
+  if (!result || !data)
+    return vx__fail(VX_ERR_INVALID_ARG, "%s: result and data must not be NULL", fn);
+  if ((st = vx__check_fit_options(opts, o, fn)) != VX_OK) return st;
   if (data_size < expected)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: data.struct_size is %zu, expected %zu: call %s()", fn,
                     data_size, expected, init);
@@ -371,12 +381,11 @@ vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_
     if (has_stress && model->kind == VX_MODEL_ANISOTROPIC_LINEAR) mask |= VX_PARAM_BIT(VX_PARAM_ZETA);
     if (has_stress) mask |= VX_PARAM_BIT(VX_PARAM_MU_S);
   }
-  st = vx__param_list(mask, allowed,
-                      has_stress ? "a rate or stress parameter of the model kind"
-                                 : "a rate parameter of the model kind; stress parameters need "
-                                   "stress data",
-                      params, &p, fn);
-  if (st == VX_OK) st = vx__check_counts(n, p, fn);
+  st = vx__free_params(mask, allowed,
+                       has_stress ? "a rate or stress parameter of the model kind"
+                                  : "a rate parameter of the model kind; stress parameters need "
+                                    "stress data",
+                       n, params, &p, fn);
   if (st != VX_OK) return st;
 
   vx__ctx_init(&ctx.base, model, params, p, NULL);
@@ -424,11 +433,9 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
   unsigned long mask;
   vx_status st;
 
-  if (!result || !data) return vx__fail(VX_ERR_INVALID_ARG, "%s: result and data must not be NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK)
-    st = vx__check_fit_data(opts, &o, data->struct_size, sizeof(vx_continuum_steady_data),
-                            "vx_continuum_steady_data_init", fn);
+  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_steady_data),
+                          "vx_continuum_steady_data_init", opts, &o, fn);
+  if (st == VX_OK) st = vx__continuum_check_model(model, fn);
   if (st != VX_OK) return st;
   if ((st = vx__box_mode_check(data->mode, 0, fn, "data.mode")) != VX_OK) return st;
   if (data->count < 1 || !data->v0)
@@ -447,11 +454,10 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
   if (!mask && (st = vx__default_rate_params(model->kind, &mask, fn)) != VX_OK) return st;
   if (data->psi && (mask & VX_PARAM_BIT(VX_PARAM_PSI)))
     return vx__fail(VX_ERR_INVALID_ARG, "%s: psi is free but data.psi fixes it per point", fn);
-  st = vx__param_list(mask, vx__kind_params(model->kind, 0),
+  st = vx__free_params(mask, vx__kind_params(model->kind, 0),
                       "a rate parameter of the model kind; steady states do not depend on the "
                       "stress law",
-                      params, &p, fn);
-  if (st == VX_OK) st = vx__check_counts(n, p, fn);
+                      n, params, &p, fn);
   if (st != VX_OK) return st;
 
   vx__ctx_init(&ctx, model, params, p, data);
@@ -513,11 +519,9 @@ vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum
   int all_sigma = 1;
   vx_status st;
 
-  if (!result || !data) return vx__fail(VX_ERR_INVALID_ARG, "%s: result and data must not be NULL", fn);
-  st = vx__continuum_check_reduced(reduced, fn);
-  if (st == VX_OK)
-    st = vx__check_fit_data(opts, &o, data->struct_size, sizeof(vx_continuum_reduced_data),
-                            "vx_continuum_reduced_data_init", fn);
+  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_reduced_data),
+                          "vx_continuum_reduced_data_init", opts, &o, fn);
+  if (st == VX_OK) st = vx__continuum_check_reduced(reduced, fn);
   if (st != VX_OK) return st;
   if (data->count < 1 || !data->v0 || !data->psi)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: need count >= 1 points with v0 and psi", fn);
@@ -530,9 +534,8 @@ vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum
                         &all_sigma, fn);
   if (st != VX_OK) return st;
   if (n == 0) return vx__fail(VX_ERR_INVALID_ARG, "%s: neither q nor dphi is given", fn);
-  st = vx__param_list(o.free_params ? o.free_params : allowed, allowed,
-                      "only beta1..beta4 and lambda0", params, &p, fn);
-  if (st == VX_OK) st = vx__check_counts(n, p, fn);
+  st = vx__free_params(o.free_params ? o.free_params : allowed, allowed,
+                      "only beta1..beta4 and lambda0", n, params, &p, fn);
   if (st != VX_OK) return st;
 
   ctx.reduced = *reduced;
@@ -579,11 +582,9 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
   unsigned long mask;
   vx_status st;
 
-  if (!result || !data) return vx__fail(VX_ERR_INVALID_ARG, "%s: result and data must not be NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK)
-    st = vx__check_fit_data(opts, &o, data->struct_size, sizeof(vx_continuum_stress_data),
-                            "vx_continuum_stress_data_init", fn);
+  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_stress_data),
+                          "vx_continuum_stress_data_init", opts, &o, fn);
+  if (st == VX_OK) st = vx__continuum_check_model(model, fn);
   if (st != VX_OK) return st;
   if (data->count < 1 || !data->q || !data->stress)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: need count >= 1 points with q and stress", fn);
@@ -608,9 +609,8 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
     default: mask = VX_PARAM_BIT(VX_PARAM_MU_S); break;
     }
   }
-  st = vx__param_list(mask, vx__kind_params(model->kind, 1),
-                      "a stress parameter of the model kind", params, &p, fn);
-  if (st == VX_OK) st = vx__check_counts(n, p, fn);
+  st = vx__free_params(mask, vx__kind_params(model->kind, 1),
+                      "a stress parameter of the model kind", n, params, &p, fn);
   if (st != VX_OK) return st;
 
   vx__ctx_init(&ctx, model, params, p, data);

@@ -13,15 +13,10 @@
 vx_status vx_continuum_schedule_init(vx_continuum_schedule *schedule, vx_box_mode mode, double rate,
                                      double t_on, double t_off)
 {
-  vx_continuum_schedule s;
+  /* the on/off protocol: no rate_fn, no user data */
+  const vx_continuum_schedule s = {.mode = mode, .rate = rate, .t_on = t_on, .t_off = t_off};
   vx_status st;
   if (!schedule) return vx__fail(VX_ERR_INVALID_ARG, "vx_continuum_schedule_init: schedule is NULL");
-  s.mode = mode;
-  s.rate = rate;
-  s.t_on = t_on;
-  s.t_off = t_off;
-  s.rate_fn = NULL;
-  s.user = NULL;
   st = vx__continuum_check_schedule(&s, "vx_continuum_schedule_init");
   if (st != VX_OK) return st;
   *schedule = s;

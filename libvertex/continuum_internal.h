@@ -39,6 +39,11 @@ typedef struct vx__cmodel {
 vx_status vx__continuum_check_model(const vx_continuum_model *m, const char *fn);
 /* Derived constants of an already validated model. */
 void vx__continuum_prepare(vx__cmodel *c, const vx_continuum_model *m);
+/* The start of a public function on one model: its output out given (named
+ * out_name in the message) and the model valid; then, if c is not NULL,
+ * the model prepared in *c. fn names the caller. */
+vx_status vx__continuum_enter(const void *out, const char *out_name,
+                              const vx_continuum_model *model, vx__cmodel *c, const char *fn);
 
 /* Model formulas on a prepared model (no validation). */
 void vx__continuum_r(const vx__cmodel *c, double a, double b, double *ra, double *rb);

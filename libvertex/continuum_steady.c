@@ -316,17 +316,25 @@ vx_status vx__continuum_steady_state(const vx__cmodel *c, vx_box_mode mode, doub
   return VX_OK;
 }
 
+/* The start of the public steady-state functions: out given (named
+ * out_name), the model valid, a sheared mode and its rate v0; the model
+ * then prepared in *c unless c is NULL. */
+static vx_status vx__steady_enter(const void *out, const char *out_name,
+                                  const vx_continuum_model *model, vx_box_mode mode, double v0,
+                                  vx__cmodel *c, const char *fn)
+{
+  vx_status st = vx__continuum_enter(out, out_name, model, c, fn);
+  if (st == VX_OK) st = vx__continuum_check_mode_rate(mode, v0, 0, fn);
+  return st;
+}
+
 vx_status vx_continuum_steady_states(vx_continuum_roots *states, const vx_continuum_model *model,
                                      vx_box_mode mode, double v0)
 {
   static const char fn[] = "vx_continuum_steady_states";
   vx__cmodel c;
-  vx_status st;
-  if (!states) return vx__fail(VX_ERR_INVALID_ARG, "%s: states is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK) st = vx__continuum_check_mode_rate(mode, v0, 0, fn);
+  vx_status st = vx__steady_enter(states, "states", model, mode, v0, &c, fn);
   if (st != VX_OK) return st;
-  vx__continuum_prepare(&c, model);
   return vx__steady_states(&c, mode, v0, states);
 }
 
@@ -336,12 +344,8 @@ vx_status vx_continuum_steady_state(vx_nematic *q, const vx_continuum_model *mod
   static const char fn[] = "vx_continuum_steady_state";
   vx__cmodel c;
   double a, b;
-  vx_status st;
-  if (!q) return vx__fail(VX_ERR_INVALID_ARG, "%s: q is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK) st = vx__continuum_check_mode_rate(mode, v0, 0, fn);
+  vx_status st = vx__steady_enter(q, "q", model, mode, v0, &c, fn);
   if (st != VX_OK) return st;
-  vx__continuum_prepare(&c, model);
   st = vx__continuum_steady_state(&c, mode, v0, &a, &b);
   if (st != VX_OK) return st;
   q->xx = a;
@@ -354,10 +358,7 @@ vx_status vx_continuum_yield_stress(vx_nematic *sigma_y, const vx_continuum_mode
 {
   static const char fn[] = "vx_continuum_yield_stress";
   double k1, k3, mu;
-  vx_status st;
-  if (!sigma_y) return vx__fail(VX_ERR_INVALID_ARG, "%s: sigma_y is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK) st = vx__continuum_check_mode_rate(mode, 0.0, 0, fn);
+  vx_status st = vx__steady_enter(sigma_y, "sigma_y", model, mode, 0.0, NULL, fn);
   if (st != VX_OK) return st;
   if (model->kind != VX_MODEL_LINEAR && model->kind != VX_MODEL_NONLINEAR)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: defined for the isotropic models, not the %s model",
@@ -484,13 +485,11 @@ vx_status vx_continuum_reduce(vx_continuum_reduced *reduced, const vx_continuum_
   static const char fn[] = "vx_continuum_reduce";
   vx__cmodel c;
   vx_status st;
-  if (!reduced) return vx__fail(VX_ERR_INVALID_ARG, "%s: reduced is NULL", fn);
-  st = vx__continuum_check_model(model, fn);
+  st = vx__continuum_enter(reduced, "reduced", model, &c, fn);
   if (st != VX_OK) return st;
   if (model->kind != VX_MODEL_ANISOTROPIC_LINEAR && model->kind != VX_MODEL_ANISOTROPIC_NONLINEAR)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: the %s model has no polarity", fn,
                     vx__continuum_kind_name(model->kind));
-  vx__continuum_prepare(&c, model);
   reduced->struct_size = sizeof *reduced;
   reduced->beta1 = c.beta1;
   reduced->beta2 = c.beta2;

@@ -14,14 +14,11 @@
 
 void vx_mechanics_init(vx_mechanics *mech)
 {
-  if (!vx__struct_init(mech, sizeof *mech)) return;
   /* paper Table I (dimensionless units); no active stress by default */
-  mech->K = VX_TABLE1_K;
-  mech->A0 = VX_TABLE1_A0;
-  mech->Gamma = VX_TABLE1_GAMMA;
-  mech->Lambda0 = VX_TABLE1_LAMBDA0;
-  mech->Sigma_a = 0.0;
-  mech->psi = 0.0;
+  static const vx_mechanics defaults = {
+      .struct_size = sizeof(vx_mechanics), .K = VX_TABLE1_K, .A0 = VX_TABLE1_A0,
+      .Gamma = VX_TABLE1_GAMMA, .Lambda0 = VX_TABLE1_LAMBDA0};
+  if (vx__struct_init(mech, sizeof *mech)) *mech = defaults;
 }
 
 vx_status vx__mechanics_validate(const vx_mechanics *m)

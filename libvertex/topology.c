@@ -29,13 +29,11 @@ static const double vx__pi = 3.14159265358979323846;
 
 void vx_topology_options_init(vx_topology_options *opts)
 {
-  if (!vx__struct_init(opts, sizeof *opts)) return;
-  opts->l_t1 = VX_TOPO_L_T1;
-  opts->l_new = VX_TOPO_L_NEW;
-  opts->a_min = VX_TOPO_A_MIN;
-  opts->constant_cell_number = 1;
-  opts->lambda0 = VX_TABLE1_LAMBDA0;
-  opts->delta_lambda = VX_TABLE1_DELTA_LAMBDA;
+  static const vx_topology_options defaults = {
+      .struct_size = sizeof(vx_topology_options), .l_t1 = VX_TOPO_L_T1, .l_new = VX_TOPO_L_NEW,
+      .a_min = VX_TOPO_A_MIN, .constant_cell_number = 1, .lambda0 = VX_TABLE1_LAMBDA0,
+      .delta_lambda = VX_TABLE1_DELTA_LAMBDA};
+  if (vx__struct_init(opts, sizeof *opts)) *opts = defaults;
 }
 
 vx_status vx__topology_options_validate(const vx_topology_options *o)

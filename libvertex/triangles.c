@@ -16,13 +16,12 @@
 
 void vx_analyser_options_init(vx_analyser_options *o)
 {
-  if (!vx__struct_init(o, sizeof *o)) return;
-  o->integration = VX_INTEGRATION_GAUSS;
-  o->gauss_points = VX_TRI_DEFAULT_GAUSS_POINTS;
-  o->substeps = VX_TRI_DEFAULT_SUBSTEPS;
-  o->frame_substeps = VX_TRI_DEFAULT_FRAME_SUBSTEPS;
-  o->fine_strain = VX_TRI_DEFAULT_FINE_STRAIN;
-  o->max_fine_substeps = VX_TRI_DEFAULT_MAX_FINE;
+  static const vx_analyser_options defaults = {
+      .struct_size = sizeof(vx_analyser_options), .integration = VX_INTEGRATION_GAUSS,
+      .gauss_points = VX_TRI_DEFAULT_GAUSS_POINTS, .substeps = VX_TRI_DEFAULT_SUBSTEPS,
+      .frame_substeps = VX_TRI_DEFAULT_FRAME_SUBSTEPS, .fine_strain = VX_TRI_DEFAULT_FINE_STRAIN,
+      .max_fine_substeps = VX_TRI_DEFAULT_MAX_FINE};
+  if (vx__struct_init(o, sizeof *o)) *o = defaults;
 }
 
 static vx_status vx__options_validate(const vx_analyser_options *o)
