@@ -121,9 +121,31 @@ static vx_status vx__check_array(const double *a, size_t n, int positive, const 
   return VX_OK;
 }
 
-/* Data array with optional uncertainties: both checked, count added. */
+/* What the checks of a fit's arguments gather for the fit: the options
+ * (with their defaults), the residuals counted, whether all of them come
+ * with an uncertainty, and the free parameters. */
+typedef struct vx__fit_plan {
+  vx_continuum_fit_options o;
+  size_t n;      /* residuals */
+  int all_sigma; /* every residual has its sigma */
+  vx_continuum_param params[VX_FIT_MAX_PARAMS];
+  size_t p; /* free parameters */
+} vx__fit_plan;
+
+/* An empty plan with the options checked (NULL: the defaults). */
+static vx_status vx__plan_init(vx__fit_plan *P, const vx_continuum_fit_options *opts,
+                               const char *fn)
+{
+  P->n = 0;
+  P->all_sigma = 1;
+  P->p = 0;
+  return vx__check_fit_options(opts, &P->o, fn);
+}
+
+/* Data array with optional uncertainties: both checked, its residuals
+ * counted in the plan. */
 static vx_status vx__check_pair(const double *y, const double *sig, size_t n, const char *name,
-                                const char *signame, size_t *n_res, int *all_sigma, const char *fn)
+                                const char *signame, vx__fit_plan *P, const char *fn)
 {
   vx_status st;
   if (!y) {
@@ -134,8 +156,8 @@ static vx_status vx__check_pair(const double *y, const double *sig, size_t n, co
   st = vx__check_array(y, n, 0, name, fn);
   if (st == VX_OK && sig) st = vx__check_array(sig, n, 1, signame, fn);
   if (st != VX_OK) return st;
-  if (!sig) *all_sigma = 0;
-  *n_res += n;
+  if (!sig) P->all_sigma = 0;
+  P->n += n;
   return VX_OK;
 }
 
@@ -155,62 +177,76 @@ static void vx__get_model_params(const vx_continuum_model *m, const vx_continuum
     memcpy(&x[j], (const char *)m + vx__continuum_params[params[j]].offset, sizeof(double));
 }
 
-/* Fit the parameters `params` (p of them) of `model` with the residual
- * function `resid` on n data points: set up the problem, run the trust
- * region from the model's current values, write the result back on
- * success. Shared by the model-based fit entry points. */
+/* Fit the plan's free parameters of `model` with the residual function
+ * `resid` on its residuals: set up the problem, run the trust region from
+ * the model's current values, write the result back on success. Shared by
+ * the model-based fit entry points. */
 static vx_status vx__fit_model(vx_continuum_fit_result *result, vx_continuum_model *model,
-                               const vx_continuum_param *params, size_t n, size_t p,
-                               vx__resid_fn resid, void *ctx, const vx_continuum_fit_options *o,
-                               int all_sigma, const char *fn)
+                               const vx__fit_plan *P, vx__resid_fn resid, void *ctx,
+                               const char *fn)
 {
   double x[VX_FIT_MAX_PARAMS];
   vx__fit F;
-  vx_status st = vx__fit_alloc(&F, n, p, fn);
+  vx_status st = vx__fit_alloc(&F, P->n, P->p, fn);
   if (st == VX_OK) {
     F.fn = resid;
     F.ctx = ctx;
-    vx__get_model_params(model, params, p, x);
-    st = vx__fit_run(result, &F, x, params, o, all_sigma, fn);
-    if (st == VX_OK) vx__set_model_params(model, params, p, x);
+    vx__get_model_params(model, P->params, P->p, x);
+    st = vx__fit_run(result, &F, x, P->params, &P->o, P->all_sigma, fn);
+    if (st == VX_OK) vx__set_model_params(model, P->params, P->p, x);
   }
   vx__fit_release(&F);
   return st;
 }
 
-/* The free parameters of a fit with n residuals: the list of mask, checked
- * against allowed as vx__param_list does, and fewer than the residuals. */
-static vx_status vx__free_params(unsigned long mask, unsigned long allowed, const char *why,
-                                 size_t n, vx_continuum_param *params, size_t *p, const char *fn)
+/* The plan's free parameters: the list of mask, checked against allowed as
+ * vx__param_list does, and fewer than its residuals. */
+static vx_status vx__free_params(vx__fit_plan *P, unsigned long mask, unsigned long allowed,
+                                 const char *why, const char *fn)
 {
-  vx_status st = vx__param_list(mask, allowed, why, params, p, fn);
+  vx_status st = vx__param_list(mask, allowed, why, P->params, &P->p, fn);
   if (st != VX_OK) return st;
-  if (n <= *p)
+  if (P->n <= P->p)
     return vx__fail(VX_ERR_INVALID_ARG,
                     "%s: %zu residuals for %zu free parameters: need more residuals than "
                     "parameters",
-                    fn, n, *p);
+                    fn, P->n, P->p);
   return VX_OK;
 }
 
 /* The checks a fit of one data struct starts with: result and data given,
- * the fit options (copied into o with their defaults) and the data's
+ * the fit options (into the plan P, started here) and the data's
  * struct_size (data_size, read by the caller where data is not NULL)
  * against the size this library knows (init: the data's _init function,
  * named in the message). */
 static vx_status vx__check_fit_data(const vx_continuum_fit_result *result, const void *data,
                                     size_t data_size, size_t expected, const char *init,
-                                    const vx_continuum_fit_options *opts,
-                                    vx_continuum_fit_options *o, const char *fn)
+                                    const vx_continuum_fit_options *opts, vx__fit_plan *P,
+                                    const char *fn)
 {
   vx_status st;
   if (!result || !data)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: result and data must not be NULL", fn);
-  if ((st = vx__check_fit_options(opts, o, fn)) != VX_OK) return st;
+  if ((st = vx__plan_init(P, opts, fn)) != VX_OK) return st;
   if (data_size < expected)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: data.struct_size is %zu, expected %zu: call %s()", fn,
                     data_size, expected, init);
   return VX_OK;
+}
+
+/* vx__check_fit_data on data of the given struct type (its _init function
+ * named in the message). */
+#define VX__CHECK_FIT_DATA(result, data, type, opts, P, fn)                                    \
+  vx__check_fit_data(result, data, (data) ? (data)->struct_size : 0, sizeof(type), #type "_init", \
+                     opts, P, fn)
+
+/* The start of the fits of a model to one data struct: vx__check_fit_data
+ * (the macro above), then the model. */
+#define VX__CHECK_MODEL_FIT(result, model, data, type, opts, P, fn)                              \
+  vx__check_model_fit(VX__CHECK_FIT_DATA(result, data, type, opts, P, fn), model, fn)
+static vx_status vx__check_model_fit(vx_status st, const vx_continuum_model *model, const char *fn)
+{
+  return st == VX_OK ? vx__continuum_check_model(model, fn) : st;
 }
 
 /* The default free set of the rate fits (series, steady states) of a model
@@ -232,6 +268,17 @@ static vx_status vx__default_rate_params(vx_continuum_kind kind, unsigned long *
   }
 }
 
+/* The default free set of the stress fits of a model kind. */
+static unsigned long vx__default_stress_params(vx_continuum_kind kind)
+{
+  switch (kind) {
+  case VX_MODEL_ANISOTROPIC_NONLINEAR:
+    return VX_PARAM_BIT(VX_PARAM_XI0) | VX_PARAM_BIT(VX_PARAM_XI1) | VX_PARAM_BIT(VX_PARAM_CHI0);
+  case VX_MODEL_ANISOTROPIC_LINEAR: return VX_PARAM_BIT(VX_PARAM_MU_S) | VX_PARAM_BIT(VX_PARAM_ZETA);
+  default: return VX_PARAM_BIT(VX_PARAM_MU_S);
+  }
+}
+
 static double vx__resid(double y, const double *sig, size_t i, double model)
 {
   return (y - model) / (sig ? sig[i] : 1.0);
@@ -247,12 +294,22 @@ typedef struct vx__model_ctx {
 } vx__model_ctx;
 
 static void vx__ctx_init(vx__model_ctx *ctx, const vx_continuum_model *model,
-                         const vx_continuum_param *params, size_t p, const void *d)
+                         const vx__fit_plan *P, const void *d)
 {
   ctx->model = *model;
-  ctx->params = params;
-  ctx->p = p;
+  ctx->params = P->params;
+  ctx->p = P->p;
   ctx->d = d;
+}
+
+/* vx__fit_model with the residuals of a vx__model_ctx on the data d. */
+static vx_status vx__fit_model_to(vx_continuum_fit_result *result, vx_continuum_model *model,
+                                  const vx__fit_plan *P, vx__resid_fn resid, const void *d,
+                                  const char *fn)
+{
+  vx__model_ctx ctx;
+  vx__ctx_init(&ctx, model, P, d);
+  return vx__fit_model(result, model, P, resid, &ctx, fn);
 }
 
 /* The model at the free parameters x (in *m) and prepared (in *c); returns
@@ -300,12 +357,11 @@ static vx_status vx__series_resid(void *vctx, const double *x, double *f)
   return VX_OK;
 }
 
-static vx_status vx__check_series(const vx_continuum_series *s, size_t idx, size_t *n_res,
-                                  int *all_sigma, int *has_stress, size_t *max_count,
-                                  const char *fn)
+static vx_status vx__check_series(const vx_continuum_series *s, size_t idx, vx__fit_plan *P,
+                                  int *has_stress, size_t *max_count, const char *fn)
 {
   vx_status st;
-  size_t i, before = *n_res;
+  size_t i, before = P->n;
   if (!s) return vx__fail(VX_ERR_INVALID_ARG, "%s: series[%zu] is NULL", fn, idx);
   if (s->struct_size < sizeof(vx_continuum_series))
     return vx__fail(VX_ERR_INVALID_ARG,
@@ -325,17 +381,17 @@ static vx_status vx__check_series(const vx_continuum_series *s, size_t idx, size
                       "%s: series[%zu].t[%zu] = %g must be finite and >= %g (non-decreasing, >= t0)",
                       fn, idx, i, s->t[i], prev);
   }
-  st = vx__check_pair(s->q_xx, s->q_xx_sigma, s->count, "q_xx", "q_xx_sigma", n_res, all_sigma, fn);
+  st = vx__check_pair(s->q_xx, s->q_xx_sigma, s->count, "q_xx", "q_xx_sigma", P, fn);
   if (st == VX_OK)
-    st = vx__check_pair(s->q_xy, s->q_xy_sigma, s->count, "q_xy", "q_xy_sigma", n_res, all_sigma, fn);
+    st = vx__check_pair(s->q_xy, s->q_xy_sigma, s->count, "q_xy", "q_xy_sigma", P, fn);
   if (st == VX_OK)
     st = vx__check_pair(s->stress_xx, s->stress_xx_sigma, s->count, "stress_xx", "stress_xx_sigma",
-                        n_res, all_sigma, fn);
+                        P, fn);
   if (st == VX_OK)
     st = vx__check_pair(s->stress_xy, s->stress_xy_sigma, s->count, "stress_xy", "stress_xy_sigma",
-                        n_res, all_sigma, fn);
+                        P, fn);
   if (st != VX_OK) return st;
-  if (*n_res == before)
+  if (P->n == before)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: series[%zu] has no measured component", fn, idx);
   if (s->stress_xx || s->stress_xy) *has_stress = 1;
   if (s->count > *max_count) *max_count = s->count;
@@ -347,53 +403,52 @@ vx_status vx_continuum_fit_series(vx_continuum_fit_result *result, vx_continuum_
                                   const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_series";
-  vx_continuum_fit_options o;
-  vx_continuum_param params[VX_FIT_MAX_PARAMS];
+  vx__fit_plan P;
   vx__series_ctx ctx;
-  size_t p, n = 0, max_count = 0, s;
-  int all_sigma = 1, has_stress = 0;
+  size_t max_count = 0, s;
+  int has_stress = 0;
   unsigned long allowed, mask;
   vx_status st;
 
   if (!result || !series) return vx__fail(VX_ERR_INVALID_ARG, "%s: result and series must not be NULL", fn);
   if (n_series < 1) return vx__fail(VX_ERR_INVALID_ARG, "%s: n_series must be >= 1", fn);
   st = vx__continuum_check_model(model, fn);
-  if (st == VX_OK) st = vx__check_fit_options(opts, &o, fn);
+  if (st == VX_OK) st = vx__plan_init(&P, opts, fn);
   if (st != VX_OK) return st;
   for (s = 0; s < n_series; s++) {
-    st = vx__check_series(series[s], s, &n, &all_sigma, &has_stress, &max_count, fn);
+    st = vx__check_series(series[s], s, &P, &has_stress, &max_count, fn);
     if (st != VX_OK) return st;
   }
   memset(&ctx, 0, sizeof ctx);
-  if (o.integrate) {
-    st = vx__continuum_check_integrate_options(o.integrate, fn);
+  if (P.o.integrate) {
+    st = vx__continuum_check_integrate_options(P.o.integrate, fn);
     if (st != VX_OK) return st;
-    ctx.iopt = *o.integrate;
+    ctx.iopt = *P.o.integrate;
   } else {
     vx_continuum_integrate_options_init(&ctx.iopt);
     ctx.iopt.abs_tolerance = VX__FIT_ODE_TOL;
     ctx.iopt.rel_tolerance = VX__FIT_ODE_TOL;
   }
   allowed = vx__kind_params(model->kind, 0) | (has_stress ? vx__kind_params(model->kind, 1) : 0);
-  mask = o.free_params;
+  mask = P.o.free_params;
   if (!mask) {
     if ((st = vx__default_rate_params(model->kind, &mask, fn)) != VX_OK) return st;
     if (has_stress && model->kind == VX_MODEL_ANISOTROPIC_LINEAR) mask |= VX_PARAM_BIT(VX_PARAM_ZETA);
     if (has_stress) mask |= VX_PARAM_BIT(VX_PARAM_MU_S);
   }
-  st = vx__free_params(mask, allowed,
+  st = vx__free_params(&P, mask, allowed,
                        has_stress ? "a rate or stress parameter of the model kind"
                                   : "a rate parameter of the model kind; stress parameters need "
                                     "stress data",
-                       n, params, &p, fn);
+                       fn);
   if (st != VX_OK) return st;
 
-  vx__ctx_init(&ctx.base, model, params, p, NULL);
+  vx__ctx_init(&ctx.base, model, &P, NULL);
   ctx.series = series;
   ctx.n_series = n_series;
   ctx.q = (vx_nematic *)vx__malloc_array(max_count, sizeof(vx_nematic));
   if (!ctx.q) st = vx__fail(VX_ERR_NOMEM, "%s: cannot allocate %zu samples", fn, max_count);
-  else st = vx__fit_model(result, model, params, n, p, vx__series_resid, &ctx, &o, all_sigma, fn);
+  else st = vx__fit_model(result, model, &P, vx__series_resid, &ctx, fn);
   vx__free(ctx.q);
   return st;
 }
@@ -425,17 +480,11 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
                                   const vx_continuum_steady_data *data, const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_steady";
-  vx_continuum_fit_options o;
-  vx_continuum_param params[VX_FIT_MAX_PARAMS];
-  vx__model_ctx ctx;
-  size_t p, n = 0;
-  int all_sigma = 1;
+  vx__fit_plan P;
   unsigned long mask;
   vx_status st;
 
-  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_steady_data),
-                          "vx_continuum_steady_data_init", opts, &o, fn);
-  if (st == VX_OK) st = vx__continuum_check_model(model, fn);
+  st = VX__CHECK_MODEL_FIT(result, model, data, vx_continuum_steady_data, opts, &P, fn);
   if (st != VX_OK) return st;
   if ((st = vx__box_mode_check(data->mode, 0, fn, "data.mode")) != VX_OK) return st;
   if (data->count < 1 || !data->v0)
@@ -443,25 +492,24 @@ vx_status vx_continuum_fit_steady(vx_continuum_fit_result *result, vx_continuum_
   st = vx__check_array(data->v0, data->count, 0, "v0", fn);
   if (st == VX_OK && data->psi) st = vx__check_array(data->psi, data->count, 0, "psi", fn);
   if (st == VX_OK)
-    st = vx__check_pair(data->q_xx, data->q_xx_sigma, data->count, "q_xx", "q_xx_sigma", &n,
-                        &all_sigma, fn);
+    st = vx__check_pair(data->q_xx, data->q_xx_sigma, data->count, "q_xx", "q_xx_sigma", &P,
+                        fn);
   if (st == VX_OK)
-    st = vx__check_pair(data->q_xy, data->q_xy_sigma, data->count, "q_xy", "q_xy_sigma", &n,
-                        &all_sigma, fn);
+    st = vx__check_pair(data->q_xy, data->q_xy_sigma, data->count, "q_xy", "q_xy_sigma", &P,
+                        fn);
   if (st != VX_OK) return st;
-  if (n == 0) return vx__fail(VX_ERR_INVALID_ARG, "%s: neither q_xx nor q_xy is given", fn);
-  mask = o.free_params;
+  if (P.n == 0) return vx__fail(VX_ERR_INVALID_ARG, "%s: neither q_xx nor q_xy is given", fn);
+  mask = P.o.free_params;
   if (!mask && (st = vx__default_rate_params(model->kind, &mask, fn)) != VX_OK) return st;
   if (data->psi && (mask & VX_PARAM_BIT(VX_PARAM_PSI)))
     return vx__fail(VX_ERR_INVALID_ARG, "%s: psi is free but data.psi fixes it per point", fn);
-  st = vx__free_params(mask, vx__kind_params(model->kind, 0),
-                      "a rate parameter of the model kind; steady states do not depend on the "
-                      "stress law",
-                      n, params, &p, fn);
+  st = vx__free_params(&P, mask, vx__kind_params(model->kind, 0),
+                       "a rate parameter of the model kind; steady states do not depend on the "
+                       "stress law",
+                       fn);
   if (st != VX_OK) return st;
 
-  vx__ctx_init(&ctx, model, params, p, data);
-  return vx__fit_model(result, model, params, n, p, vx__steady_resid, &ctx, &o, all_sigma, fn);
+  return vx__fit_model_to(result, model, &P, vx__steady_resid, data, fn);
 }
 
 /* ---- reduced anisotropic steady state (Fig. 7, Table III) ----------- */
@@ -510,17 +558,14 @@ vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum
   const unsigned long allowed = VX_PARAM_BIT(VX_PARAM_BETA1) | VX_PARAM_BIT(VX_PARAM_BETA2) |
                                 VX_PARAM_BIT(VX_PARAM_BETA3) | VX_PARAM_BIT(VX_PARAM_BETA4) |
                                 VX_PARAM_BIT(VX_PARAM_LAMBDA0);
-  vx_continuum_fit_options o;
-  vx_continuum_param params[VX_FIT_MAX_PARAMS];
+  vx__fit_plan P;
   double x[VX_FIT_MAX_PARAMS];
   vx__reduced_ctx ctx;
   vx__fit F;
-  size_t p, n = 0, j;
-  int all_sigma = 1;
+  size_t j;
   vx_status st;
 
-  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_reduced_data),
-                          "vx_continuum_reduced_data_init", opts, &o, fn);
+  st = VX__CHECK_FIT_DATA(result, data, vx_continuum_reduced_data, opts, &P, fn);
   if (st == VX_OK) st = vx__continuum_check_reduced(reduced, fn);
   if (st != VX_OK) return st;
   if (data->count < 1 || !data->v0 || !data->psi)
@@ -528,28 +573,28 @@ vx_status vx_continuum_fit_reduced(vx_continuum_fit_result *result, vx_continuum
   st = vx__check_array(data->v0, data->count, 0, "v0", fn);
   if (st == VX_OK) st = vx__check_array(data->psi, data->count, 0, "psi", fn);
   if (st == VX_OK)
-    st = vx__check_pair(data->q, data->q_sigma, data->count, "q", "q_sigma", &n, &all_sigma, fn);
+    st = vx__check_pair(data->q, data->q_sigma, data->count, "q", "q_sigma", &P, fn);
   if (st == VX_OK)
-    st = vx__check_pair(data->dphi, data->dphi_sigma, data->count, "dphi", "dphi_sigma", &n,
-                        &all_sigma, fn);
+    st = vx__check_pair(data->dphi, data->dphi_sigma, data->count, "dphi", "dphi_sigma", &P,
+                        fn);
   if (st != VX_OK) return st;
-  if (n == 0) return vx__fail(VX_ERR_INVALID_ARG, "%s: neither q nor dphi is given", fn);
-  st = vx__free_params(o.free_params ? o.free_params : allowed, allowed,
-                      "only beta1..beta4 and lambda0", n, params, &p, fn);
+  if (P.n == 0) return vx__fail(VX_ERR_INVALID_ARG, "%s: neither q nor dphi is given", fn);
+  st = vx__free_params(&P, P.o.free_params ? P.o.free_params : allowed, allowed,
+                       "only beta1..beta4 and lambda0", fn);
   if (st != VX_OK) return st;
 
   ctx.reduced = *reduced;
-  ctx.params = params;
-  ctx.p = p;
+  ctx.params = P.params;
+  ctx.p = P.p;
   ctx.d = data;
-  st = vx__fit_alloc(&F, n, p, fn);
+  st = vx__fit_alloc(&F, P.n, P.p, fn);
   if (st == VX_OK) {
     F.fn = vx__reduced_resid;
     F.ctx = &ctx;
-    for (j = 0; j < p; j++) x[j] = *vx__reduced_field(&ctx.reduced, params[j]);
-    st = vx__fit_run(result, &F, x, params, &o, all_sigma, fn);
+    for (j = 0; j < P.p; j++) x[j] = *vx__reduced_field(&ctx.reduced, P.params[j]);
+    st = vx__fit_run(result, &F, x, P.params, &P.o, P.all_sigma, fn);
     if (st == VX_OK)
-      for (j = 0; j < p; j++) *vx__reduced_field(reduced, params[j]) = x[j];
+      for (j = 0; j < P.p; j++) *vx__reduced_field(reduced, P.params[j]) = x[j];
   }
   vx__fit_release(&F);
   return st;
@@ -574,17 +619,11 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
                                   const vx_continuum_stress_data *data, const vx_continuum_fit_options *opts)
 {
   static const char fn[] = "vx_continuum_fit_stress";
-  vx_continuum_fit_options o;
-  vx_continuum_param params[VX_FIT_MAX_PARAMS];
-  vx__model_ctx ctx;
-  size_t p, n = 0, i;
-  int all_sigma = 1;
-  unsigned long mask;
+  vx__fit_plan P;
+  size_t i;
   vx_status st;
 
-  st = vx__check_fit_data(result, data, data ? data->struct_size : 0, sizeof(vx_continuum_stress_data),
-                          "vx_continuum_stress_data_init", opts, &o, fn);
-  if (st == VX_OK) st = vx__continuum_check_model(model, fn);
+  st = VX__CHECK_MODEL_FIT(result, model, data, vx_continuum_stress_data, opts, &P, fn);
   if (st != VX_OK) return st;
   if (data->count < 1 || !data->q || !data->stress)
     return vx__fail(VX_ERR_INVALID_ARG, "%s: need count >= 1 points with q and stress", fn);
@@ -594,25 +633,14 @@ vx_status vx_continuum_fit_stress(vx_continuum_fit_result *result, vx_continuum_
       st = vx__fail(VX_ERR_INVALID_ARG, "%s: q[%zu] = %g is a norm, must be >= 0", fn, i, data->q[i]);
   if (st == VX_OK && data->dphi) st = vx__check_array(data->dphi, data->count, 0, "dphi", fn);
   if (st == VX_OK)
-    st = vx__check_pair(data->stress, data->stress_sigma, data->count, "stress", "stress_sigma", &n,
-                        &all_sigma, fn);
+    st = vx__check_pair(data->stress, data->stress_sigma, data->count, "stress", "stress_sigma", &P,
+                        fn);
   if (st != VX_OK) return st;
-  mask = o.free_params;
-  if (!mask) {
-    switch (model->kind) {
-    case VX_MODEL_ANISOTROPIC_NONLINEAR:
-      mask = VX_PARAM_BIT(VX_PARAM_XI0) | VX_PARAM_BIT(VX_PARAM_XI1) | VX_PARAM_BIT(VX_PARAM_CHI0);
-      break;
-    case VX_MODEL_ANISOTROPIC_LINEAR:
-      mask = VX_PARAM_BIT(VX_PARAM_MU_S) | VX_PARAM_BIT(VX_PARAM_ZETA);
-      break;
-    default: mask = VX_PARAM_BIT(VX_PARAM_MU_S); break;
-    }
-  }
-  st = vx__free_params(mask, vx__kind_params(model->kind, 1),
-                      "a stress parameter of the model kind", n, params, &p, fn);
+  st = vx__free_params(&P,
+                       P.o.free_params ? P.o.free_params : vx__default_stress_params(model->kind),
+                       vx__kind_params(model->kind, 1),
+                       "a stress parameter of the model kind", fn);
   if (st != VX_OK) return st;
 
-  vx__ctx_init(&ctx, model, params, p, data);
-  return vx__fit_model(result, model, params, n, p, vx__stress_resid, &ctx, &o, all_sigma, fn);
+  return vx__fit_model_to(result, model, &P, vx__stress_resid, data, fn);
 }
