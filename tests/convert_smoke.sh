@@ -16,10 +16,8 @@ root=$2
 work=$3/convert-smoke
 rm -rf "$work"
 mkdir -p "$work"
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/infra/testlib.sh"
 
 if "$ex/convert" "$root/examples/data/tissue.csv" "$work/tissue.vtp" --network "$work/tissue.vxn" \
     > "$work/convert.log" 2>&1; then
@@ -74,5 +72,4 @@ print(r.GetOutput().GetNumberOfPolys())" "$work/tissue.vtp")
 else
   echo "     (no python3-vtk9: tissue.vtp not read back)"
 fi
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -37,4 +37,8 @@ unsigned char *vxf_read_file(const char *path, size_t *size);
 /* Write size bytes to path; 0 on success. */
 int vxf_write_file(const char *path, const void *data, size_t size);
 
+/* Fails unless the files p1 and p2 are byte for byte the same (what: the
+ * round trip, named in the message); removes both. */
+void vxf_same_files(const char *p1, const char *p2, const char *what);
+
 #endif

@@ -20,8 +20,6 @@
 static void round_trip(const vx_protocol *p)
 {
   char p1[512], p2[512];
-  unsigned char *b1, *b2;
-  size_t n1, n2;
   vx_protocol *q = NULL;
   vx_network *qn = NULL;
   vx_status st;
@@ -33,16 +31,9 @@ static void round_trip(const vx_protocol *p)
     vxf_fail("saved checkpoint cannot be loaded: %s", vx_last_error());
   if ((st = vx_protocol_save(q, p2)) != VX_OK)
     vxf_fail("reloaded checkpoint cannot be saved: %s", vx_last_error());
-  b1 = vxf_read_file(p1, &n1);
-  b2 = vxf_read_file(p2, &n2);
-  if (!b1 || !b2) vxf_fail("cannot read back the saved checkpoints");
-  if (n1 != n2 || memcmp(b1, b2, n1) != 0) vxf_fail("save/load/save is not the identity");
   vx_protocol_destroy(q);
   vx_network_destroy(qn);
-  free(b1);
-  free(b2);
-  remove(p1);
-  remove(p2);
+  vxf_same_files(p1, p2, "save/load/save");
 }
 
 static long accepted = 0;

@@ -20,8 +20,8 @@
 static void round_trip(const vx_network *net)
 {
   char p1[512], p2[512];
-  unsigned char *b1, *b2;
-  size_t n1, n2;
+  unsigned char *b1;
+  size_t n1;
   vx_network *back = NULL;
   vx_status st;
   vxf_temp_path(p1, sizeof p1, "net1", "txt");
@@ -34,14 +34,9 @@ static void round_trip(const vx_network *net)
   if (st != VX_OK) vxf_fail("written network is not readable: %s", vx_last_error());
   st = vx_network_write(back, p2);
   if (st != VX_OK) vxf_fail("re-read network cannot be written: %s", vx_last_error());
-  b2 = vxf_read_file(p2, &n2);
-  if (!b2) vxf_fail("cannot read back %s", p2);
-  if (n1 != n2 || memcmp(b1, b2, n1) != 0) vxf_fail("write/read/write is not the identity");
   vx_network_destroy(back);
   free(b1);
-  free(b2);
-  remove(p1);
-  remove(p2);
+  vxf_same_files(p1, p2, "write/read/write");
 }
 
 static long accepted = 0;

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 void vxf_fail(const char *fmt, ...)
@@ -66,4 +67,16 @@ int vxf_write_file(const char *path, const void *data, size_t size)
   bad = size && fwrite(data, 1, size, f) != size;
   if (fclose(f) != 0) bad = 1;
   return bad ? -1 : 0;
+}
+
+void vxf_same_files(const char *p1, const char *p2, const char *what)
+{
+  size_t n1, n2;
+  unsigned char *b1 = vxf_read_file(p1, &n1), *b2 = vxf_read_file(p2, &n2);
+  if (!b1 || !b2) vxf_fail("cannot read back %s and %s", p1, p2);
+  if (n1 != n2 || memcmp(b1, b2, n1) != 0) vxf_fail("%s is not the identity", what);
+  free(b1);
+  free(b2);
+  remove(p1);
+  remove(p2);
 }

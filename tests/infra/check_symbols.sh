@@ -31,11 +31,10 @@ soversion=$3
 incdir=$4
 shift 4
 
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
 for tool in nm readelf awk sort comm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "SKIP: '$tool' not found (Debian: binutils, mawk, coreutils)"
-    exit 77
-  fi
+  need "$tool" "'$tool' not found (Debian: binutils, mawk, coreutils)"
 done
 if [ ! -f "$lib" ]; then
   echo "FAIL: library '$lib' does not exist" >&2
@@ -49,10 +48,6 @@ esac
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
 # list FILE: print its lines indented (for failure details)
 list() { sed 's/^/       /' "$1"; }
 
@@ -204,5 +199,4 @@ else
   ok "every header in include/vertex/ is listed"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -47,26 +47,10 @@ cc=${VX_CC:-cc}
 cxx=${VX_CXX:-}
 sanitize=${VX_SANITIZE:-none}
 
-if [ -z "$pkgconfig" ] || ! command -v "$pkgconfig" >/dev/null 2>&1; then
-  echo "SKIP: pkg-config not found (Debian: pkg-config)"
-  exit 77
-fi
-if [ -z "$meson" ] || ! command -v "$meson" >/dev/null 2>&1; then
-  echo "SKIP: the meson executable was not found on PATH, cannot run 'meson install'"
-  exit 77
-fi
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
-finish() {
-  echo "$passed passed, $failed failed"
-  if [ "$failed" -ne 0 ]; then exit 1; fi
-  exit "${1:-0}"
-}
-# die MESSAGE: a failure after which nothing else can be checked
-die() { fail "$*"; finish; }
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+need "$pkgconfig" "pkg-config not found (Debian: pkg-config)"
+need "$meson" "the meson executable was not found on PATH, cannot run 'meson install'"
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/vx-downstream.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT

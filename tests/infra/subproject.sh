@@ -18,24 +18,10 @@ fi
 root=$1
 meson=${VX_MESON:-}
 sanitize=${VX_SANITIZE:-none}
-if [ -z "$meson" ] || ! command -v "$meson" >/dev/null 2>&1; then
-  echo "SKIP: the meson executable was not found on PATH"
-  exit 77
-fi
-if ! command -v ninja >/dev/null 2>&1; then
-  echo "SKIP: ninja not found (Debian: ninja-build)"
-  exit 77
-fi
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
-finish() {
-  echo "$passed passed, $failed failed"
-  if [ "$failed" -ne 0 ]; then exit 1; fi
-  exit 0
-}
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+need "$meson" "the meson executable was not found on PATH"
+need ninja "ninja not found (Debian: ninja-build)"
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/vx-subproject.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
