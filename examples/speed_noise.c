@@ -323,10 +323,27 @@ static void options_summary(const vx_protocol_options *o, char *buf, size_t size
            o->stationary_tensions);
 }
 
+/* Sizes of a run's key and options summary. */
+#define KEY_LEN 512
+#define OPTS_LEN 1024
+
 static void run_key(const config *c, const variant *v, int box, char *buf, size_t size)
 {
   snprintf(buf, size, "sn1-n%d-p%g-tr%g-tm%g-b%g-s%g-dl%g-r%g-%s-%s", c->n, c->prep, c->ttrans,
            c->tmeas, c->block, c->sample, c->dl, c->rate, v->name, box_name[box]);
+}
+
+/* The key and the options summary of the runs of the selected variant vi
+ * in box mode box; returns the variant. */
+static const variant *variant_run(const config *c, int vi, int box, char key[KEY_LEN],
+                                  char opts[OPTS_LEN])
+{
+  vx_protocol_options o;
+  const variant *v = &variants[c->sel[vi]];
+  variant_options(c, v, &o);
+  options_summary(&o, opts, OPTS_LEN);
+  run_key(c, v, box, key, KEY_LEN);
+  return v;
 }
 
 /* ======================================================= result files === */
@@ -724,17 +741,13 @@ static int run_part(config *c)
 {
   int nres = result_size(c), ri, vi, box, total = 0, todo = 0, done = 0, loaded = 0, k = 0;
   double *row = malloc((size_t)nres * sizeof *row), t0 = fig_now();
-  char key[512], opts[1024], label[256];
+  char key[KEY_LEN], opts[OPTS_LEN], label[256];
   if (!row) return -1;
   if (c->nparts > 1) snprintf(c->part_label, sizeof c->part_label, " [part %d/%d]", c->part, c->nparts);
   for (ri = c->part; ri < c->a.realizations; ri += c->nparts)
     for (vi = 0; vi < c->nsel; vi++)
       for (box = 0; box < NBOX; box++) {
-        vx_protocol_options o;
-        const variant *v = &variants[c->sel[vi]];
-        variant_options(c, v, &o);
-        options_summary(&o, opts, sizeof opts);
-        run_key(c, v, box, key, sizeof key);
+        variant_run(c, vi, box, key, opts);
         total++;
         if (!c->a.fresh && load_result(c, key, c->a.seed + (unsigned long)ri, opts, nres, row, 0))
           loaded++;
@@ -744,12 +757,8 @@ static int run_part(config *c)
   for (ri = c->part; ri < c->a.realizations; ri += c->nparts)
     for (vi = 0; vi < c->nsel; vi++)
       for (box = 0; box < NBOX; box++) {
-        vx_protocol_options o;
-        const variant *v = &variants[c->sel[vi]];
+        const variant *v = variant_run(c, vi, box, key, opts);
         unsigned long seed = c->a.seed + (unsigned long)ri;
-        variant_options(c, v, &o);
-        options_summary(&o, opts, sizeof opts);
-        run_key(c, v, box, key, sizeof key);
         if (!c->a.fresh && load_result(c, key, seed, opts, nres, row, 1)) continue;
         snprintf(label, sizeof label, "%s %s seed %lu", v->name, box_name[box], seed);
         if (run_one(c, v, box, seed, row, label, t0, k, todo) != 0 ||
@@ -804,14 +813,10 @@ static void mean_se(const double *x, int n, double *m, double *se)
 static int collect(const config *c, double *all)
 {
   int nres = result_size(c), ri, vi, box, ok = 1;
-  char key[512], opts[1024];
+  char key[KEY_LEN], opts[OPTS_LEN];
   for (vi = 0; vi < c->nsel; vi++)
     for (box = 0; box < NBOX; box++) {
-      vx_protocol_options o;
-      const variant *v = &variants[c->sel[vi]];
-      variant_options(c, v, &o);
-      options_summary(&o, opts, sizeof opts);
-      run_key(c, v, box, key, sizeof key);
+      variant_run(c, vi, box, key, opts);
       for (ri = 0; ri < c->a.realizations; ri++) {
         double *row = all + ((size_t)(vi * NBOX + box) * (size_t)c->a.realizations + (size_t)ri) *
                               (size_t)nres;

@@ -34,6 +34,9 @@ packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libg
 # install_missing PACKAGE...: shared with the other command
 # shellcheck source=scripts/install-missing.sh
 source scripts/install-missing.sh
+# run_logged LOG COMMAND...: shared with the other command
+# shellcheck source=scripts/run-logged.sh
+source scripts/run-logged.sh
 
 install_missing "${packages[@]}"
 
@@ -73,17 +76,12 @@ trap 'rm -f "$stamp"' EXIT
 # record the command, its status and the files it created or changed under
 # $out/
 run() {
-  local name=$1 rc start end files
+  local name=$1 rc seconds files
   shift
   echo
   echo "== running: $*   (output also in $out/$name.log)"
   touch "$stamp"
-  start=$(date +%s)
-  set +e
-  "$@" 2>&1 | tee "$out/$name.log"
-  rc=${PIPESTATUS[0]}
-  set -e
-  end=$(date +%s)
+  run_logged "$out/$name.log" "$@"
   # the per-realization results under runs/ are counted, not listed
   files=$(find "$out" -type f -newer "$stamp" ! -name index.md ! -path "$out/runs/*" | sort |
     sed "s|^$out/||" | tr '\n' ' ')
@@ -98,7 +96,7 @@ run() {
     echo "error: '$*' exited with status $rc" >&2
     failures=$((failures + 1))
   fi
-  entries+=("| \`$name\` | \`$*\` | $rc | $((end - start)) s | ${files:-(none)} |")
+  entries+=("| \`$name\` | \`$*\` | $rc | $seconds s | ${files:-(none)} |")
 }
 
 bench=$build/examples/bench_relax

@@ -62,6 +62,9 @@ packages=(meson ninja-build gcc g++ libc6-dev pkg-config libsuitesparse-dev libg
   libqhull-dev libopenblas0-serial python3 binutils gnuplot-nox libopenmpi-dev openmpi-bin)
 # shellcheck source=scripts/install-missing.sh
 source scripts/install-missing.sh
+# run_logged LOG COMMAND...: shared with the other command
+# shellcheck source=scripts/run-logged.sh
+source scripts/run-logged.sh
 install_missing "${packages[@]}"
 
 # one thread per rank, and none inside CHOLMOD or BLAS (docs/figures.md)
@@ -105,17 +108,12 @@ for name in "${figs[@]}"; do
   cmd=("${launch[@]}" "$prog" --scale paper --threads "$threads" --out "$out/")
   echo
   echo "== $(date -u '+%H:%M:%S') running: ${cmd[*]}   (output also in $out/$name.log)"
-  start=$(date +%s)
-  set +e
-  "${cmd[@]}" 2>&1 | tee "$out/$name.log"
-  rc=${PIPESTATUS[0]}
-  set -e
-  end=$(date +%s)
+  run_logged "$out/$name.log" "${cmd[@]}"
   if [ "$rc" -ne 0 ]; then
     echo "error: $name exited with status $rc" >&2
     failures=$((failures + 1))
   fi
-  rows+=("| \`$name\` | \`${cmd[*]}\` | $rc | $((end - start)) s |")
+  rows+=("| \`$name\` | \`${cmd[*]}\` | $rc | $seconds s |")
 done
 
 {

@@ -27,6 +27,25 @@ static vx_network *sample(void)
   return net;
 }
 
+/* The line after the first line that starts with `header` ("\nbonds ":
+ * the first bond of a network file) into line (at most cap - 1 characters).
+ * Returns 0 when there is no such line. */
+static int first_line_of(const char *buf, const char *header, char *line, size_t cap)
+{
+  const char *p = strstr(buf, header), *nl;
+  size_t k = 0;
+  if (p) p = strchr(p + 1, '\n');
+  if (!p) return 0;
+  p++;
+  nl = strchr(p, '\n');
+  while ((nl ? p + k < nl : p[k] != 0) && k < cap - 1) {
+    line[k] = p[k];
+    k++;
+  }
+  line[k] = 0;
+  return 1;
+}
+
 /* Replace the first occurrence of `from` by `to` in a copy of buf. */
 static char *edit(const char *buf, const char *from, const char *to)
 {
@@ -186,19 +205,10 @@ static void test_targeted(void)
    * (for consistent shifts the tiling sum_a A_a = det h holds identically,
    * so closure and orientation are what a corrupted file violates) */
   {
-    char *p = strstr(buf, "\nbonds "), *e = NULL, line[256], *nl;
-    if (p) p = strchr(p + 1, '\n');
-    if (p) {
-      size_t k = 0;
+    char *e = NULL, line[256];
+    if (first_line_of(buf, "\nbonds ", line, sizeof line)) {
       int m, nn, kx, ky;
       char t[64];
-      p++;
-      nl = strchr(p, '\n');
-      while (p + k < nl && k < sizeof line - 1) {
-        line[k] = p[k];
-        k++;
-      }
-      line[k] = 0;
       if (sscanf(line, "%d %d %d %d %63s", &m, &nn, &kx, &ky, t) == 5) {
         char repl[256];
         snprintf(repl, sizeof repl, "%d %d %d %d %s", m, nn, kx + 1, ky, t);
@@ -217,19 +227,10 @@ static void test_targeted(void)
   /* orientation: listing a cell's edges clockwise (reverse order, flipped
    * signs) makes its area negative */
   {
-    char *p = strstr(buf, "\ncells "), *e = NULL, line[512], *nl;
-    if (p) p = strchr(p + 1, '\n');
-    if (p) {
-      size_t k = 0;
+    char *e = NULL, line[512];
+    if (first_line_of(buf, "\ncells ", line, sizeof line)) {
       long id, ns, ed[16];
       char K[64], A0[64], G[64];
-      p++;
-      nl = strchr(p, '\n');
-      while (p + k < nl && k < sizeof line - 1) {
-        line[k] = p[k];
-        k++;
-      }
-      line[k] = 0;
       if (sscanf(line, "%ld %63s %63s %63s %ld %ld %ld %ld %ld %ld %ld", &id, K, A0, G, &ns, &ed[0],
                  &ed[1], &ed[2], &ed[3], &ed[4], &ed[5]) == 11 && ns == 6) {
         char repl[512];
