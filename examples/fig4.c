@@ -56,13 +56,13 @@ int main(int argc, char **argv)
   fig_args a;
   const int nreal[3] = {2, 12, 100};
   const double rates[2] = {0.05, 0.2};
+  static const pureshear_paper paper[] = {{VX_PARAM_MU_S, 0.47}, {VX_PARAM_K1, 0.40}};
   pureshear_params p[2];
   pureshear_set set[2];
   double *res[2] = {NULL, NULL}, t_start, se_jk[VX_FIT_MAX_PARAMS];
   vx_continuum_model lin, lin02;
   vx_continuum_fit_result fit, fit02;
   int rc, ok = 0;
-  size_t j;
   fig_tsv *t = NULL;
 
   rc = fig_parse(&a, argc, argv, "fig4",
@@ -70,13 +70,10 @@ int main(int argc, char **argv)
                  nreal, NULL, 0);
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   t_start = fig_now();
-  if (pureshear_run_rates(&a, rates, 2, p, res, set) != 0) goto done;
-  if (!fig_is_root(&a)) {
-    ok = 1;
+  if ((rc = pureshear_start(&a, rates, p, res, set, t_start)) <= 0) {
+    ok = rc == 0;
     goto done;
   }
-  printf("fig4: %d realizations per rate of %dx%d, %s scale (simulation %.1f s)\n",
-         a.realizations, p[0].nx, p[0].ny, fig_scale_name(a.scale), fig_now() - t_start);
 
   /* Fit at 0.05 (mu_s and k1 free: the default set with stress data). */
   vx_continuum_model_init(&lin, VX_MODEL_LINEAR);
@@ -104,15 +101,7 @@ int main(int argc, char **argv)
                 fit.reduced_chi2, fit.n_residuals, fit.iterations);
   fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
   printf("linear fit at V~xx = 0.05 (SE: jackknife over realizations):\n");
-  for (j = 0; j < fit.n_params; j++) {
-    vx_continuum_param prm = fit.param[j];
-    double paper = prm == VX_PARAM_MU_S ? 0.47 : prm == VX_PARAM_K1 ? 0.40 : NAN;
-    char name[64];
-    pureshear_row(t, vx_continuum_param_name(prm), pureshear_param_value(&lin, prm), se_jk[j],
-                paper, NULL);
-    snprintf(name, sizeof name, "%s_lsq_se", vx_continuum_param_name(prm));
-    pureshear_row(t, name, fit.std_error[j], NAN, NAN, NULL);
-  }
+  pureshear_fit_rows(t, &lin, &fit, se_jk, paper, sizeof paper / sizeof paper[0]);
   printf("  chi2/dof = %.3g\n", fit.reduced_chi2);
   {
     double qm, qd, qse, c05, c02, qm05, qd05, qse05;
@@ -129,11 +118,7 @@ int main(int argc, char **argv)
     pureshear_row(t, "chi2_per_point_Q_v0.2_prediction", c02, NAN, NAN, NULL);
     pureshear_row(t, "chi2_per_point_Q_v0.05_fit", c05, NAN, NAN, NULL);
     printf("linear fit to V~xx = 0.2 alone, for comparison (least-squares SE):\n");
-    for (j = 0; j < fit02.n_params; j++) {
-      char name[64];
-      snprintf(name, sizeof name, "%s_fit_v0.2_alone", vx_continuum_param_name(fit02.param[j]));
-      pureshear_row(t, name, pureshear_param_value(&lin02, fit02.param[j]), fit02.std_error[j], NAN, NULL);
-    }
+    pureshear_lsq_rows(t, &lin02, &fit02, "_fit_v0.2_alone");
   }
   {
     static const char *const desc[2] = {

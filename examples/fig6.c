@@ -73,13 +73,14 @@ int main(int argc, char **argv)
   fig_args a;
   const int nreal[3] = {2, 12, 100};
   const double rates[2] = {0.05, 0.2};
+  static const pureshear_paper paper[] = {
+      {VX_PARAM_MU_S, 0.47}, {VX_PARAM_K1, 0.32}, {VX_PARAM_K3, 4.72}};
   pureshear_params p[2];
   pureshear_set set[2];
   double *res[2] = {NULL, NULL}, t_start, se_jk[VX_FIT_MAX_PARAMS];
   vx_continuum_model nl, lin;
   vx_continuum_fit_result fit, fitl;
   int rc, g, ok = 0;
-  size_t j;
   fig_tsv *t = NULL;
 
   rc = fig_parse(&a, argc, argv, "fig6",
@@ -87,13 +88,10 @@ int main(int argc, char **argv)
                  NULL, 0);
   if (rc != 0) return fig_finish(&a, rc > 0 ? 0 : 1);
   t_start = fig_now();
-  if (pureshear_run_rates(&a, rates, 2, p, res, set) != 0) goto done;
-  if (!fig_is_root(&a)) {
-    ok = 1;
+  if ((rc = pureshear_start(&a, rates, p, res, set, t_start)) <= 0) {
+    ok = rc == 0;
     goto done;
   }
-  printf("fig6: %d realizations per rate of %dx%d, %s scale (simulation %.1f s)\n",
-         a.realizations, p[0].nx, p[0].ny, fig_scale_name(a.scale), fig_now() - t_start);
 
   vx_continuum_model_init(&nl, VX_MODEL_NONLINEAR); /* start: the paper's values */
   if (pureshear_fit(&nl, &fit, 0, set, 2, -1, -1) != VX_OK) {
@@ -121,22 +119,10 @@ int main(int argc, char **argv)
                 fit.reduced_chi2, fit.n_residuals, fitl.reduced_chi2);
   fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
   printf("nonlinear fit to V~xx = 0.05 and 0.2 (SE: jackknife over realizations):\n");
-  for (j = 0; j < fit.n_params; j++) {
-    vx_continuum_param prm = fit.param[j];
-    double paper = prm == VX_PARAM_MU_S ? 0.47 : prm == VX_PARAM_K1 ? 0.32
-                 : prm == VX_PARAM_K3 ? 4.72 : NAN;
-    char name[64];
-    pureshear_row(t, vx_continuum_param_name(prm), pureshear_param_value(&nl, prm), se_jk[j], paper, NULL);
-    snprintf(name, sizeof name, "%s_lsq_se", vx_continuum_param_name(prm));
-    pureshear_row(t, name, fit.std_error[j], NAN, NAN, NULL);
-  }
+  pureshear_fit_rows(t, &nl, &fit, se_jk, paper, sizeof paper / sizeof paper[0]);
   pureshear_row(t, "chi2_dof_nonlinear", fit.reduced_chi2, NAN, NAN, NULL);
   printf("linear model fitted to both rates, for comparison (least-squares SE):\n");
-  for (j = 0; j < fitl.n_params; j++) {
-    char name[64];
-    snprintf(name, sizeof name, "%s_linear_both_rates", vx_continuum_param_name(fitl.param[j]));
-    pureshear_row(t, name, pureshear_param_value(&lin, fitl.param[j]), fitl.std_error[j], NAN, NULL);
-  }
+  pureshear_lsq_rows(t, &lin, &fitl, "_linear_both_rates");
   pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
   fit_variants(t, &nl, set);
   {

@@ -513,3 +513,43 @@ int pureshear_finish(const fig_args *a, fig_tsv *t, const pureshear_set *set,
   printf("%s: %.1f s\n", a->name, fig_now() - t_start);
   return fig_plot(a, a->name);
 }
+
+int pureshear_start(const fig_args *a, const double rates[2], pureshear_params p[2],
+                    double *res[2], pureshear_set set[2], double t_start)
+{
+  if (pureshear_run_rates(a, rates, 2, p, res, set) != 0) return -1;
+  if (!fig_is_root(a)) return 0;
+  printf("%s: %d realizations per rate of %dx%d, %s scale (simulation %.1f s)\n", a->name,
+         a->realizations, p[0].nx, p[0].ny, fig_scale_name(a->scale), fig_now() - t_start);
+  return 1;
+}
+
+void pureshear_fit_rows(fig_tsv *t, const vx_continuum_model *model,
+                        const vx_continuum_fit_result *fit, const double *se,
+                        const pureshear_paper *paper, size_t n_paper)
+{
+  size_t j, k;
+  for (j = 0; j < fit->n_params; j++) {
+    vx_continuum_param prm = fit->param[j];
+    double pv = NAN;
+    char name[64];
+    for (k = 0; k < n_paper; k++)
+      if (paper[k].param == prm) pv = paper[k].value;
+    pureshear_row(t, vx_continuum_param_name(prm), pureshear_param_value(model, prm), se[j], pv,
+                  NULL);
+    snprintf(name, sizeof name, "%s_lsq_se", vx_continuum_param_name(prm));
+    pureshear_row(t, name, fit->std_error[j], NAN, NAN, NULL);
+  }
+}
+
+void pureshear_lsq_rows(fig_tsv *t, const vx_continuum_model *model,
+                        const vx_continuum_fit_result *fit, const char *suffix)
+{
+  size_t j;
+  for (j = 0; j < fit->n_params; j++) {
+    char name[64];
+    snprintf(name, sizeof name, "%s%s", vx_continuum_param_name(fit->param[j]), suffix);
+    pureshear_row(t, name, pureshear_param_value(model, fit->param[j]), fit->std_error[j], NAN,
+                  NULL);
+  }
+}

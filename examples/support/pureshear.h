@@ -162,4 +162,30 @@ double pureshear_param_value(const vx_continuum_model *m, vx_continuum_param prm
 void pureshear_row(fig_tsv *t, const char *name, double value, double se, double paper,
                    const char *note);
 
+/** The start of fig4 and fig6: the ensembles at rates[0], rates[1]
+ *  (pureshear_run_rates) and, on the root, the line that says what was
+ *  run (simulation time since t_start). Returns 1 on the root (fit and
+ *  write), 0 on the other ranks (nothing left to do), -1 on error. */
+int pureshear_start(const fig_args *a, const double rates[2], pureshear_params p[2],
+                    double *res[2], pureshear_set set[2], double t_start);
+
+/** A paper value of a fitted parameter (pureshear_fit_rows). */
+typedef struct {
+  vx_continuum_param param;
+  double value;
+} pureshear_paper;
+
+/** The fitted parameters of `fit` (values from `model`) as rows NAME with
+ *  the jackknife SE se[j] and the paper value of paper[0..n_paper-1]
+ *  (NAN where it has none), each followed by NAME_lsq_se, the
+ *  least-squares SE. */
+void pureshear_fit_rows(fig_tsv *t, const vx_continuum_model *model,
+                        const vx_continuum_fit_result *fit, const double *se,
+                        const pureshear_paper *paper, size_t n_paper);
+
+/** The fitted parameters of `fit` (values from `model`) as rows
+ *  NAME_SUFFIX with their least-squares SE. */
+void pureshear_lsq_rows(fig_tsv *t, const vx_continuum_model *model,
+                        const vx_continuum_fit_result *fit, const char *suffix);
+
 #endif
