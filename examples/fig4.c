@@ -51,6 +51,11 @@ static int compare(const pureshear_set *set, const vx_continuum_model *m, double
   return 0;
 }
 
+/* What NAME_v0.05.tsv and NAME_v0.2.tsv hold (pureshear_finish). */
+static const char *const desc[2] = {
+    "V~xx = 0.05 ensemble and the linear model fitted to it",
+    "V~xx = 0.2 ensemble and the linear model with the 0.05 parameters"};
+
 int main(int argc, char **argv)
 {
   fig_args a;
@@ -120,16 +125,10 @@ int main(int argc, char **argv)
     printf("linear fit to V~xx = 0.2 alone, for comparison (least-squares SE):\n");
     pureshear_lsq_rows(t, &lin02, &fit02, "_fit_v0.2_alone");
   }
-  {
-    static const char *const desc[2] = {
-        "V~xx = 0.05 ensemble and the linear model fitted to it",
-        "V~xx = 0.2 ensemble and the linear model with the 0.05 parameters"};
-    ok = pureshear_finish(&a, t, set, &lin, desc, t_start) == 0;
-    t = NULL;
-  }
+  ok = pureshear_finish(&a, t, set, &lin, desc, t_start) == 0;
+  t = NULL;
 done:
   if (t) fig_tsv_close(t);
-  free(res[0]);
-  free(res[1]);
+  pureshear_release(res, 2);
   return fig_finish(&a, ok ? 0 : 1);
 }

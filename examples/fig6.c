@@ -68,6 +68,11 @@ static void fit_variants(fig_tsv *t, const vx_continuum_model *best, const pures
   }
 }
 
+/* What NAME_v0.05.tsv and NAME_v0.2.tsv hold (pureshear_finish). */
+static const char *const desc[2] = {
+    "V~xx = 0.05 ensemble and the nonlinear model fitted to both rates",
+    "V~xx = 0.2 ensemble and the nonlinear model fitted to both rates"};
+
 int main(int argc, char **argv)
 {
   fig_args a;
@@ -125,16 +130,10 @@ int main(int argc, char **argv)
   pureshear_lsq_rows(t, &lin, &fitl, "_linear_both_rates");
   pureshear_row(t, "chi2_dof_linear_both_rates", fitl.reduced_chi2, NAN, NAN, NULL);
   fit_variants(t, &nl, set);
-  {
-    static const char *const desc[2] = {
-        "V~xx = 0.05 ensemble and the nonlinear model fitted to both rates",
-        "V~xx = 0.2 ensemble and the nonlinear model fitted to both rates"};
-    ok = pureshear_finish(&a, t, set, &nl, desc, t_start) == 0;
-    t = NULL;
-  }
+  ok = pureshear_finish(&a, t, set, &nl, desc, t_start) == 0;
+  t = NULL;
 done:
   if (t) fig_tsv_close(t);
-  free(res[0]);
-  free(res[1]);
+  pureshear_release(res, 2);
   return fig_finish(&a, ok ? 0 : 1);
 }

@@ -553,3 +553,9 @@ void pureshear_lsq_rows(fig_tsv *t, const vx_continuum_model *model,
                   NULL);
   }
 }
+
+void pureshear_release(double **res, int n_rates)
+{
+  int g;
+  for (g = 0; g < n_rates; g++) free(res[g]);
+}

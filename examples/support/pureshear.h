@@ -108,6 +108,9 @@ typedef struct {
 int pureshear_run_rates(const fig_args *a, const double *rates, int n_rates,
                         pureshear_params *p, double **res, pureshear_set *set);
 
+/** Free res[0..n_rates-1] of pureshear_run_rates. */
+void pureshear_release(double **res, int n_rates);
+
 /** The field of Q that is fitted: the dual triangulation's mean
  *  elongation (the paper's Q, the TissueMiner convention). */
 #define PS_FIT_Q (PS_DUAL + PS_Q)

@@ -14,11 +14,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* Number of inputs so far that the target accepted (a network or
  * checkpoint that loaded, an operation sequence that made at least one
- * successful operation). Each target defines it; the replay driver's
- * --min-accepted N fails when fewer were accepted, which catches a seed
- * corpus gone stale after a file-format change (regenerate it with
- * make_seeds, see docs/reliability.md). */
+ * successful operation), as the target counts them with vxf_accept; the
+ * replay driver's --min-accepted N fails when fewer were accepted, which
+ * catches a seed corpus gone stale after a file-format change (regenerate
+ * it with make_seeds, see docs/reliability.md). */
 long vxf_accepted(void);
+/* Count one more accepted input (once per input). */
+void vxf_accept(void);
 
 /* Print "finding: <message>" on stderr and abort(). */
 void vxf_fail(const char *fmt, ...)

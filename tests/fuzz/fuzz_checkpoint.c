@@ -36,8 +36,6 @@ static void round_trip(const vx_protocol *p)
   vxf_same_files(p1, p2, "save/load/save");
 }
 
-static long accepted = 0;
-long vxf_accepted(void) { return accepted; }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -64,7 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     vxf_fail("observables of a loaded protocol: %s", vx_last_error());
   if (!isfinite(obs.time) || !isfinite(obs.energy) || !isfinite(obs.lx) || !isfinite(obs.ly))
     vxf_fail("loaded protocol has non-finite observables");
-  accepted++;
+  vxf_accept();
   round_trip(p);
   vx_protocol_destroy(p);
   vx_network_destroy(net);

@@ -39,8 +39,6 @@ static void round_trip(const vx_network *net)
   vxf_same_files(p1, p2, "write/read/write");
 }
 
-static long accepted = 0;
-long vxf_accepted(void) { return accepted; }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -67,7 +65,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                vx_last_error());
     vx_solver_destroy(s);
   }
-  accepted++;
+  vxf_accept();
   round_trip(net);
   vx_network_destroy(net);
   return 0;

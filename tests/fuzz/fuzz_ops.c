@@ -147,8 +147,6 @@ static void protocol_round(vx_network *net, bytes *b, int valid)
   vx_protocol_destroy(p);
 }
 
-static long accepted = 0;
-long vxf_accepted(void) { return accepted; }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -256,7 +254,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     valid = vx_network_check(net) == VX_OK;
     snap_free(&s);
   }
-  if (any_ok) accepted++;
+  if (any_ok) vxf_accept();
   vx_solver_destroy(solver);
   vx_network_destroy(net);
   return 0;

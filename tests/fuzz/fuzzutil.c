@@ -80,3 +80,10 @@ void vxf_same_files(const char *p1, const char *p2, const char *what)
   remove(p1);
   remove(p2);
 }
+
+/* the replay's count (one target per executable) */
+static long vxf_n_accepted = 0;
+
+void vxf_accept(void) { vxf_n_accepted++; }
+
+long vxf_accepted(void) { return vxf_n_accepted; }

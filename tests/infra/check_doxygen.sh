@@ -7,31 +7,26 @@
 # usage: check_doxygen.sh WARNING_LOG INDEX_HTML
 set -euo pipefail
 
-if [ "$#" -ne 2 ]; then
-  echo "usage: $0 WARNING_LOG INDEX_HTML" >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -eq 2 ] -- WARNING_LOG INDEX_HTML
 log=$1
 index=$2
-passed=0
-failed=0
 
 if [ -s "$index" ]; then
-  passed=$((passed + 1)); echo "ok   HTML reference generated: $index"
+  ok "HTML reference generated: $index"
 else
-  failed=$((failed + 1)); echo "FAIL no HTML reference at $index (did doxygen run?)"
+  fail "no HTML reference at $index (did doxygen run?)"
 fi
 
 if [ ! -f "$log" ]; then
-  failed=$((failed + 1)); echo "FAIL doxygen warning log $log missing"
+  fail "doxygen warning log $log missing"
 elif [ -s "$log" ]; then
   n=$(grep -c 'warning:' "$log" || true)
-  failed=$((failed + 1))
-  echo "FAIL doxygen reported $n warning(s) (undocumented public declarations or doc errors):"
+  fail "doxygen reported $n warning(s) (undocumented public declarations or doc errors):"
   sed 's/^/       /' "$log"
 else
-  passed=$((passed + 1)); echo "ok   doxygen reported no warning: every public declaration is documented"
+  ok "doxygen reported no warning: every public declaration is documented"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -21,18 +21,15 @@
 # Only nm, readelf (binutils), awk, sort and comm are used.
 set -euo pipefail
 
-if [ "$#" -lt 5 ]; then
-  echo "usage: $0 LIBRARY FAULT_INJECTION SOVERSION INCLUDE_DIR HEADER..." >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -ge 5 ] -- LIBRARY FAULT_INJECTION SOVERSION INCLUDE_DIR HEADER...
 lib=$1
 fault=$2
 soversion=$3
 incdir=$4
 shift 4
 
-# shellcheck source=tests/infra/testlib.sh
-source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
 for tool in nm readelf awk sort comm; do
   need "$tool" "'$tool' not found (Debian: binutils, mawk, coreutils)"
 done

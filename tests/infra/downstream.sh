@@ -34,10 +34,9 @@
 # compiler is missing the C half runs and the test then exits 77.
 set -euo pipefail
 
-if [ "$#" -ne 3 ]; then
-  echo "usage: $0 BUILD_DIR DOWNSTREAM_DIR SOURCE_ROOT" >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -eq 3 ] -- BUILD_DIR DOWNSTREAM_DIR SOURCE_ROOT
 build=$1
 srcdir=$2
 root=$3
@@ -47,8 +46,6 @@ cc=${VX_CC:-cc}
 cxx=${VX_CXX:-}
 sanitize=${VX_SANITIZE:-none}
 
-# shellcheck source=tests/infra/testlib.sh
-source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
 need "$pkgconfig" "pkg-config not found (Debian: pkg-config)"
 need "$meson" "the meson executable was not found on PATH, cannot run 'meson install'"
 

@@ -11,15 +11,12 @@
 # environment (set by meson): VX_MESON, VX_SANITIZE (meson's b_sanitize).
 set -euo pipefail
 
-if [ "$#" -ne 1 ]; then
-  echo "usage: $0 SOURCE_ROOT" >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -eq 1 ] -- SOURCE_ROOT
 root=$1
 meson=${VX_MESON:-}
 sanitize=${VX_SANITIZE:-none}
-# shellcheck source=tests/infra/testlib.sh
-source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
 need "$meson" "the meson executable was not found on PATH"
 need ninja "ninja not found (Debian: ninja-build)"
 

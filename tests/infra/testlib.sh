@@ -19,6 +19,21 @@ die() {
   fail "$*"
   finish
 }
+# usage_unless CONDITION... -- USAGE: end the test with "usage: $0 USAGE"
+# (exit 2) unless the test command CONDITION holds, e.g.
+#   usage_unless [ "$#" -eq 1 ] -- SOURCE_ROOT
+usage_unless() {
+  local cond=()
+  while [ "$1" != "--" ]; do
+    cond+=("$1")
+    shift
+  done
+  shift
+  if ! "${cond[@]}"; then
+    echo "usage: $0 $*" >&2
+    exit 2
+  fi
+}
 # need TOOL MESSAGE: skip the test (exit 77, "SKIP: MESSAGE") unless TOOL,
 # a command name or path, is non-empty and found
 need() {
