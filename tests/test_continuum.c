@@ -311,62 +311,60 @@ static void paper_d19(double k1, double k3, double v0, double *qxx, double *qxy)
                (6 * v0 * pow(k3, 3) * c * c));
 }
 
+/* The cases of acceptance 1: a model of the kind with its defaults, or
+ * the nonlinear model with k1, k3 (k1 not NAN); psi, and beta5 = lambda2 =
+ * -lambda5, where not NAN. */
+typedef struct {
+  const char *name;
+  vx_continuum_kind kind;
+  double k1, k3, psi, beta5;
+  vx_box_mode mode;
+  double v0;
+} closed_case;
+
+static const closed_case closed_cases[] = {
+    {"linear, pure shear (Eq. D7)", VX_MODEL_LINEAR, NAN, NAN, NAN, NAN, VX_BOX_PURE_SHEAR, 0.05},
+    {"linear, simple shear (Eq. D9)", VX_MODEL_LINEAR, NAN, NAN, NAN, NAN, VX_BOX_SIMPLE_SHEAR, 0.2},
+    {"nonlinear k1 > 0, pure shear (Eq. D11/D12)", VX_MODEL_NONLINEAR, NAN, NAN, NAN, NAN,
+     VX_BOX_PURE_SHEAR, 0.2},
+    {"nonlinear k1 < 0, pure shear (Eq. D11, stable root D13b)", VX_MODEL_NONLINEAR, -0.06, 0.72,
+     NAN, NAN, VX_BOX_PURE_SHEAR, 0.005},
+    {"nonlinear k1 > 0, simple shear (Table II 0.50, Eq. D19)", VX_MODEL_NONLINEAR, 0.61, 14.06,
+     NAN, NAN, VX_BOX_SIMPLE_SHEAR, 0.05},
+    {"nonlinear k1 < 0, simple shear (Table II 0.20, Eq. D19)", VX_MODEL_NONLINEAR, -0.06, 0.72,
+     NAN, NAN, VX_BOX_SIMPLE_SHEAR, 0.05},
+    {"anisotropic linear, pure shear (Eq. D25)", VX_MODEL_ANISOTROPIC_LINEAR, NAN, NAN, 0.3, NAN,
+     VX_BOX_PURE_SHEAR, 0.05},
+    {"anisotropic linear, simple shear (Eq. D26 re-derived)", VX_MODEL_ANISOTROPIC_LINEAR, NAN,
+     NAN, 0.3, NAN, VX_BOX_SIMPLE_SHEAR, 0.05},
+    {"anisotropic nonlinear (Eq. 13, Table III set), pure shear (quartic)",
+     VX_MODEL_ANISOTROPIC_NONLINEAR, NAN, NAN, 0.3, NAN, VX_BOX_PURE_SHEAR, 0.05},
+    {"anisotropic nonlinear (Eq. 13, Table III set), simple shear (quartic)",
+     VX_MODEL_ANISOTROPIC_NONLINEAR, NAN, NAN, 0.3, NAN, VX_BOX_SIMPLE_SHEAR, 0.05},
+    {"anisotropic nonlinear, beta5 != 0, simple shear (quartic)", VX_MODEL_ANISOTROPIC_NONLINEAR,
+     NAN, NAN, 0.3, 0.3, VX_BOX_SIMPLE_SHEAR, 0.1},
+};
+
 static void test_acceptance1_closed_forms(void)
 {
-  case1 cases[12];
+  case1 cases[sizeof closed_cases / sizeof closed_cases[0]];
   size_t n = 0, i;
   vx_continuum_model m;
   vx_nematic q;
 
   printf("# ACCEPTANCE 1: closed-form steady states vs integration (tol %g)\n", ACC1_TOL);
-  cases[n].name = "linear, pure shear (Eq. D7)";
-  cases[n].m = model_of(VX_MODEL_LINEAR);
-  cases[n].mode = VX_BOX_PURE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "linear, simple shear (Eq. D9)";
-  cases[n].m = model_of(VX_MODEL_LINEAR);
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.2;
-  cases[n].name = "nonlinear k1 > 0, pure shear (Eq. D11/D12)";
-  cases[n].m = model_of(VX_MODEL_NONLINEAR);
-  cases[n].mode = VX_BOX_PURE_SHEAR;
-  cases[n++].v0 = 0.2;
-  cases[n].name = "nonlinear k1 < 0, pure shear (Eq. D11, stable root D13b)";
-  cases[n].m = nonlinear(-0.06, 0.72);
-  cases[n].mode = VX_BOX_PURE_SHEAR;
-  cases[n++].v0 = 0.005;
-  cases[n].name = "nonlinear k1 > 0, simple shear (Table II 0.50, Eq. D19)";
-  cases[n].m = nonlinear(0.61, 14.06);
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "nonlinear k1 < 0, simple shear (Table II 0.20, Eq. D19)";
-  cases[n].m = nonlinear(-0.06, 0.72);
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "anisotropic linear, pure shear (Eq. D25)";
-  cases[n].m = model_of(VX_MODEL_ANISOTROPIC_LINEAR);
-  cases[n].m.psi = 0.3;
-  cases[n].mode = VX_BOX_PURE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "anisotropic linear, simple shear (Eq. D26 re-derived)";
-  cases[n].m = cases[n - 1].m;
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "anisotropic nonlinear (Eq. 13, Table III set), pure shear (quartic)";
-  cases[n].m = model_of(VX_MODEL_ANISOTROPIC_NONLINEAR);
-  cases[n].m.psi = 0.3;
-  cases[n].mode = VX_BOX_PURE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "anisotropic nonlinear (Eq. 13, Table III set), simple shear (quartic)";
-  cases[n].m = cases[n - 1].m;
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.05;
-  cases[n].name = "anisotropic nonlinear, beta5 != 0, simple shear (quartic)";
-  cases[n].m = cases[n - 1].m;
-  cases[n].m.lambda2 = 0.3; /* beta5 = 0.3; lambda5 compensates so beta2 is unchanged */
-  cases[n].m.lambda5 = -0.3;
-  cases[n].mode = VX_BOX_SIMPLE_SHEAR;
-  cases[n++].v0 = 0.1;
+  for (n = 0; n < sizeof closed_cases / sizeof closed_cases[0]; n++) {
+    const closed_case *t = &closed_cases[n];
+    cases[n].name = t->name;
+    cases[n].m = isnan(t->k1) ? model_of(t->kind) : nonlinear(t->k1, t->k3);
+    if (!isnan(t->psi)) cases[n].m.psi = t->psi;
+    if (!isnan(t->beta5)) {
+      cases[n].m.lambda2 = t->beta5; /* lambda5 compensates so beta2 is unchanged */
+      cases[n].m.lambda5 = -t->beta5;
+    }
+    cases[n].mode = t->mode;
+    cases[n].v0 = t->v0;
+  }
   for (i = 0; i < n; i++) check_closed_vs_integration(&cases[i]);
 
   /* The paper's explicit closed forms reproduce the library's roots. */

@@ -74,6 +74,18 @@ static void refused_everywhere(vx_network *net, const char *name, const char *wh
   }
 }
 
+/* The value x written into *field (of net; `where`, `name`: what it is,
+ * for the messages) is refused everywhere; then the field is restored. */
+static void inject(vx_network *net, double *field, double x, const char *where, const char *name)
+{
+  char what[128];
+  double save = *field;
+  *field = x;
+  snprintf(what, sizeof what, "%s %g", name, x);
+  refused_everywhere(net, where, what, 0);
+  *field = save;
+}
+
 /* A protocol whose state gets a fault after a good checkpoint: the step
  * fails with NUMERIC/TOPOLOGY, the save refuses, the checkpoint on disk is
  * bitwise the one saved before. inject(p) writes the fault. */
@@ -139,42 +151,14 @@ static void nonfinite(void)
     vx_network *net = relaxed();
     char what[128];
     vx_tensor F = {1, 0, 0, 1};
-    double save;
     printf("  -- injected value %g\n", x);
 
-    save = net->pos[2 * 5 + 1];
-    net->pos[2 * 5 + 1] = x;
-    snprintf(what, sizeof what, "position %g", x);
-    refused_everywhere(net, "vertex 5", what, 0);
-    net->pos[2 * 5 + 1] = save;
-
-    save = net->tension[7];
-    net->tension[7] = x;
-    snprintf(what, sizeof what, "tension %g", x);
-    refused_everywhere(net, "bond 7", what, 0);
-    net->tension[7] = save;
-
-    save = net->cK[3];
-    net->cK[3] = x;
-    snprintf(what, sizeof what, "cell K %g", x);
-    refused_everywhere(net, "cell 3", what, 0);
-    net->cK[3] = save;
-    save = net->cA0[3];
-    net->cA0[3] = x;
-    snprintf(what, sizeof what, "cell A0 %g", x);
-    refused_everywhere(net, "cell 3", what, 0);
-    net->cA0[3] = save;
-    save = net->cGamma[3];
-    net->cGamma[3] = x;
-    snprintf(what, sizeof what, "cell Gamma %g", x);
-    refused_everywhere(net, "cell 3", what, 0);
-    net->cGamma[3] = save;
-
-    save = net->h[1];
-    net->h[1] = x;
-    snprintf(what, sizeof what, "box skew %g", x);
-    refused_everywhere(net, "box", what, 0);
-    net->h[1] = save;
+    inject(net, &net->pos[2 * 5 + 1], x, "vertex 5", "position");
+    inject(net, &net->tension[7], x, "bond 7", "tension");
+    inject(net, &net->cK[3], x, "cell 3", "cell K");
+    inject(net, &net->cA0[3], x, "cell 3", "cell A0");
+    inject(net, &net->cGamma[3], x, "cell 3", "cell Gamma");
+    inject(net, &net->h[1], x, "box", "box skew");
     VXT_STATUS(vx_network_check(net), VX_OK, "restored network is valid again");
 
     /* the public setters refuse the value before it gets in */
