@@ -257,10 +257,22 @@ static int same_state(const vx_network *a, const vx_network *b)
   return ok;
 }
 
+/* test_checkpoint's uninterrupted run (6x6, frozen noise, the box
+ * CKPT_MODE at CKPT_RATE) to t = 10.01 with the given seed: its network. */
+static vx_network *seeded_run(unsigned long seed)
+{
+  vx_network *n = stiff(6, 6);
+  vx_protocol *p = make(n, 0.01, DL_FROZEN, 0, seed);
+  vx_protocol_set_box(p, CKPT_MODE, CKPT_RATE);
+  vx_protocol_advance(p, 10.01);
+  vx_protocol_destroy(p);
+  return n;
+}
+
 static void test_checkpoint(void)
 {
   vx_network *n1, *n2, *n3;
-  vx_protocol *p1, *p2, *p3;
+  vx_protocol *p1, *p2;
   vx_status st;
   n1 = stiff(6, 6);
   p1 = make(n1, 0.01, DL_FROZEN, 0, 77);
@@ -287,19 +299,11 @@ static void test_checkpoint(void)
     vx_network_destroy(n2);
   }
   /* reproducibility: same seed bitwise, different seed differs */
-  n3 = stiff(6, 6);
-  p3 = make(n3, 0.01, DL_FROZEN, 0, 77);
-  vx_protocol_set_box(p3, CKPT_MODE, CKPT_RATE);
-  vx_protocol_advance(p3, 10.01);
+  n3 = seeded_run(77);
   VXT_CHECK(same_state(n1, n3), "same seed: bitwise identical trajectory");
-  vx_protocol_destroy(p3);
   vx_network_destroy(n3);
-  n3 = stiff(6, 6);
-  p3 = make(n3, 0.01, DL_FROZEN, 0, 78);
-  vx_protocol_set_box(p3, CKPT_MODE, CKPT_RATE);
-  vx_protocol_advance(p3, 10.01);
+  n3 = seeded_run(78);
   VXT_CHECK(!same_state(n1, n3), "different seed: different trajectory");
-  vx_protocol_destroy(p3);
   vx_network_destroy(n3);
 
   /* crash during a save: a child saves in a loop and is killed with SIGKILL

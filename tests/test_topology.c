@@ -316,6 +316,19 @@ static void split_forces(const vx_network *net, size_t b, double len, double lam
   vx_network_destroy(c);
 }
 
+/* Topology options of the split tests: no extrusion (a_min 0), no
+ * division (constant_cell_number 0), new bonds with the tension lambda0
+ * exactly (no noise) and, unless l_new is 0, of length l_new. */
+static void split_options(vx_topology_options *o, double l_new, double lambda0)
+{
+  vx_topology_options_init(o);
+  if (l_new != 0) o->l_new = l_new;
+  o->a_min = 0;
+  o->constant_cell_number = 0;
+  o->delta_lambda = 0;
+  o->lambda0 = lambda0;
+}
+
 /* Run the library's merge + split on bond b (shrunk below l_t1) with the
  * new-bond tension lambda; returns the type of the split event, or -1 if
  * the 4-fold vertex stayed. */
@@ -328,13 +341,8 @@ static int library_split(const vx_network *net0, size_t b, double len, double la
   vx_event ev;
   int changed, type = -1;
   vx_network_clone(&net, net0);
-  vx_topology_options_init(&o);
+  split_options(&o, len, lambda);
   o.l_t1 = 0.01;
-  o.l_new = len;
-  o.a_min = 0;
-  o.constant_cell_number = 0;
-  o.delta_lambda = 0;
-  o.lambda0 = lambda;
   memset(&cnt, 0, sizeof cnt);
   vx_network_set_bond_length(net, b, 0.004);
   VXT_STATUS(vx_topology_apply(net, &o, NULL, NULL, 0, &cnt, &changed), VX_OK, "merge + split test");
@@ -396,12 +404,7 @@ static int split_case(const vx_network *net0, size_t b, const char *what)
     vx_topology_options o;
     vx_event_counts cnt;
     int changed;
-    vx_topology_options_init(&o);
-    o.l_new = len;
-    o.a_min = 0;
-    o.constant_cell_number = 0;
-    o.delta_lambda = 0;
-    o.lambda0 = lam;
+    split_options(&o, len, lam);
     memset(&cnt, 0, sizeof cnt);
     VXT_STATUS(vx_topology_apply(res, &o, NULL, NULL, 1, &cnt, &changed), VX_OK, "re-test");
     VXT_CHECK(!changed && count_high_order(res) == 1, "re-tested at the same state: stays");
@@ -530,11 +533,7 @@ static void auto_t1_crossing(const vx_network *net0, size_t b, const char *what)
   int changed, round;
   vx_status st = VX_OK;
   vx_network_clone(&net, net0);
-  vx_topology_options_init(&o);
-  o.delta_lambda = 0;
-  o.lambda0 = 0.0; /* a tension-free new bond: some split separates */
-  o.a_min = 0;
-  o.constant_cell_number = 0;
+  split_options(&o, 0, 0.0); /* a tension-free new bond: some split separates */
   memset(&cnt, 0, sizeof cnt);
   VXT_STATUS(vx_network_set_bond_length(net, b, 0.005), VX_OK, "shrink the crossing bond");
   VXT_STATUS(vx_topology_apply(net, &o, NULL, NULL, 0, &cnt, &changed), VX_OK, what);

@@ -1256,36 +1256,32 @@ static void test_protocol_retry(void)
 
 static void test_errors(void)
 {
+  static const char *const bad[] = {"gauss_points 5", "substeps 0", "fine_strain NaN",
+                                    "struct_size", "unknown scheme"};
   vx_network *net = disordered(4, 4, 0.03, 81), *c;
   vx_analyser *a = NULL, *f;
   vx_analyser_options o;
   vx_shear_decomposition d0, d1;
   vx_nematic q;
+  size_t k;
   if (!net) return;
   VXT_STATUS(vx_analyser_create(NULL, VX_TRIANGULATION_DUAL, net), VX_ERR_INVALID_ARG, "NULL out");
   VXT_STATUS(vx_analyser_create(&a, VX_TRIANGULATION_DUAL, NULL), VX_ERR_INVALID_ARG, "NULL net");
   VXT_CHECK(a == NULL, "out set to NULL on failure");
   VXT_STATUS(vx_analyser_create(&a, (vx_triangulation)3, net), VX_ERR_INVALID_ARG, "unknown kind");
-  vx_analyser_options_init(&o);
-  o.gauss_points = 5;
-  VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
-             VX_ERR_INVALID_ARG, "gauss_points 5");
-  vx_analyser_options_init(&o);
-  o.substeps = 0;
-  VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
-             VX_ERR_INVALID_ARG, "substeps 0");
-  vx_analyser_options_init(&o);
-  o.fine_strain = NAN;
-  VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
-             VX_ERR_INVALID_ARG, "fine_strain NaN");
-  vx_analyser_options_init(&o);
-  o.struct_size = 8;
-  VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
-             VX_ERR_INVALID_ARG, "struct_size");
-  vx_analyser_options_init(&o);
-  o.integration = (vx_integration)7;
-  VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
-             VX_ERR_INVALID_ARG, "unknown scheme");
+  for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    /* the defaults with one field out of range */
+    vx_analyser_options_init(&o);
+    switch (k) {
+    case 0: o.gauss_points = 5; break;
+    case 1: o.substeps = 0; break;
+    case 2: o.fine_strain = NAN; break;
+    case 3: o.struct_size = 8; break;
+    default: o.integration = (vx_integration)7; break;
+    }
+    VXT_STATUS(vx_analyser_create_with_options(&a, VX_TRIANGULATION_DUAL, net, &o),
+               VX_ERR_INVALID_ARG, bad[k]);
+  }
   VXT_STATUS(vx_analyser_create(&a, VX_TRIANGULATION_SUBCELLULAR, net), VX_OK, "create");
   VXT_CHECK(vx_analyser_kind(a) == VX_TRIANGULATION_SUBCELLULAR && vx_analyser_kind(NULL) == 0,
             "kind");
