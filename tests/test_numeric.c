@@ -144,6 +144,18 @@ static void inj_box(vx_protocol *p) { p->net->h[0] = bad_values[bad_k]; }
 static void inj_rho(vx_protocol *p) { p->rho = bad_values[bad_k]; }
 static void inj_time(vx_protocol *p) { p->time = bad_values[bad_k]; }
 
+/* The faults injected into a protocol's state (protocol_fault): what is
+ * changed, the name its message must contain, and step_detects. */
+static const struct {
+  void (*inject)(vx_protocol *);
+  const char *name, *where;
+  int flag;
+} faults[] = {
+    {inj_pos, "position", "vertex 5", 1}, {inj_tension, "tension", "bond 7", 1},
+    {inj_cellK, "cell K", "cell 3", 1},   {inj_box, "box", "box", 1},
+    {inj_rho, "rho", "not finite", 0},    {inj_time, "time", "not finite", 0},
+};
+
 static void nonfinite(void)
 {
   for (bad_k = 0; bad_k < 3; bad_k++) {
@@ -151,6 +163,7 @@ static void nonfinite(void)
     vx_network *net = relaxed();
     char what[128];
     vx_tensor F = {1, 0, 0, 1};
+    size_t k;
     printf("  -- injected value %g\n", x);
 
     inject(net, &net->pos[2 * 5 + 1], x, "vertex 5", "position");
@@ -188,18 +201,10 @@ static void nonfinite(void)
     VXT_STATUS(vx_network_check(net), VX_OK, "refused setters left the network valid");
     vx_network_destroy(net);
 
-    snprintf(what, sizeof what, "protocol, position %g", x);
-    protocol_fault(inj_pos, "vertex 5", 1, what);
-    snprintf(what, sizeof what, "protocol, tension %g", x);
-    protocol_fault(inj_tension, "bond 7", 1, what);
-    snprintf(what, sizeof what, "protocol, cell K %g", x);
-    protocol_fault(inj_cellK, "cell 3", 1, what);
-    snprintf(what, sizeof what, "protocol, box %g", x);
-    protocol_fault(inj_box, "box", 1, what);
-    snprintf(what, sizeof what, "protocol, rho %g", x);
-    protocol_fault(inj_rho, "not finite", 0, what);
-    snprintf(what, sizeof what, "protocol, time %g", x);
-    protocol_fault(inj_time, "not finite", 0, what);
+    for (k = 0; k < sizeof faults / sizeof faults[0]; k++) {
+      snprintf(what, sizeof what, "protocol, %s %g", faults[k].name, x);
+      protocol_fault(faults[k].inject, faults[k].where, faults[k].flag, what);
+    }
   }
 }
 

@@ -212,19 +212,28 @@ run_program() {
   fi
 }
 
-# shellcheck disable=SC2086  # pkg-config output is a list of words
-if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
-      -o hello_c hello.c $libs) > "$work/cc.log" 2>&1; then
+# build COMPILER STD SOURCE PROGRAM: compile $work/SOURCE against the
+# installed libvertex (-std=STD, every warning an error) into PROGRAM; the
+# compiler's output is shown when it fails
+build() {
+  local compiler=$1 std=$2 src=$3 prog=$4
+  # shellcheck disable=SC2086  # pkg-config output is a list of words
+  if (cd "$work" && $compiler -std="$std" -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
+        -o "$prog" "$src" $libs) > "$work/$prog.cc.log" 2>&1; then
+    return 0
+  fi
+  cat "$work/$prog.cc.log"
+  return 1
+}
+
+if build "$cc" c99 hello.c hello_c; then
   ok "built hello.c: $cc -std=c99 -Wall -Wextra -pedantic -Werror ${extra[*]} \$(pkg-config --cflags --libs vertex)"
   run_program hello_c
 else
-  cat "$work/cc.log"
   fail "compiling hello.c against the installed libvertex failed (log above)"
 fi
 
-# shellcheck disable=SC2086
-if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
-      -o tissue_c tissue.c $libs) > "$work/cc_tissue.log" 2>&1; then
+if build "$cc" c99 tissue.c tissue_c; then
   ok "built tissue.c (README: bring your own tissue) the same way"
   run_program tissue_c
   if head -c 200 "$work/tissue.vtp" 2> /dev/null | grep -q '<VTKFile type="PolyData"'; then
@@ -233,7 +242,6 @@ if (cd "$work" && $cc -std=c99 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cf
     fail "tissue_c did not write a VTK PolyData file tissue.vtp"
   fi
 else
-  cat "$work/cc_tissue.log"
   fail "compiling tissue.c against the installed libvertex failed (log above)"
 fi
 
@@ -295,13 +303,10 @@ if [ -z "$cxx" ]; then
   echo "SKIP C++ half: no C++ compiler (Debian: g++)"
   finish 77
 fi
-# shellcheck disable=SC2086
-if (cd "$work" && $cxx -std=c++11 -Wall -Wextra -pedantic -Werror "${extra[@]}" $cflags \
-      -o hello_cpp hello.cpp $libs) > "$work/cxx.log" 2>&1; then
+if build "$cxx" c++11 hello.cpp hello_cpp; then
   ok "built hello.cpp: $cxx -std=c++11 -Wall -Wextra -pedantic -Werror ${extra[*]} \$(pkg-config --cflags --libs vertex)"
   run_program hello_cpp
 else
-  cat "$work/cxx.log"
   fail "compiling hello.cpp against the installed libvertex failed (log above)"
 fi
 
