@@ -81,10 +81,9 @@ int main(int argc, char **argv)
   }
 
   /* --- fig7_steady.tsv --- */
-  t = fig_tsv_open(&a, "fig7_steady.tsv",
-                   "steady elongation with active stress under pure shear (paper Fig. 7A, B)");
+  t = active_tsv_open(&a, &p, "fig7_steady.tsv",
+                      "steady elongation with active stress under pure shear (paper Fig. 7A, B)");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_param(t, "columns",
                 "Q = mean elongation (dual triangulation); dQ = |Q^ss| - |Q0^ss| with Q0 the "
                 "v0 = 0 point at the same psi; dphi = Phi^ss - psi; fit_* / paper_*: reduced "
@@ -132,10 +131,9 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig7_susc.tsv --- */
-  t = fig_tsv_open(&a, "fig7_susc.tsv",
-                   "susceptibility d|Q^ss|/dV~xx at V~xx = 0.025 (paper Fig. 7C)");
+  t = active_tsv_open(&a, &p, "fig7_susc.tsv",
+                      "susceptibility d|Q^ss|/dV~xx at V~xx = 0.025 (paper Fig. 7C)");
   if (!t) goto fail;
-  active_describe(t, &p);
   if (ia >= 0 && ib >= 0)
     fig_tsv_param(t, "difference",
                   "(|Q^ss|(%g) - |Q^ss|(%g)) / %g, a central difference at %g; models: Eq. D31 "
@@ -161,9 +159,9 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig7_model.tsv --- */
-  t = fig_tsv_open(&a, "fig7_model.tsv", "reduced model (Eq. D30, D31) on a fine psi grid");
+  t = active_tsv_open(&a, &p, "fig7_model.tsv",
+                      "reduced model (Eq. D30, D31) on a fine psi grid");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_columns(t, "v0[1/tau]", "psi[rad]", "fit_dQ[1]", "fit_dphi[rad]", "paper_dQ[1]",
                   "paper_dphi[rad]", "fit_susc[tau]", "paper_susc[tau]", NULL);
   for (ir = 1; ir < p.n_rate; ir++) {
@@ -190,9 +188,9 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig7_series.tsv --- */
-  t = fig_tsv_open(&a, "fig7_series.tsv", "Q(t) of every run, bin means (plateau detection)");
+  t = active_tsv_open(&a, &p, "fig7_series.tsv",
+                      "Q(t) of every run, bin means (plateau detection)");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_columns(t, "psi[rad]", "v0[1/tau]", "realization[1]", "t[tau]", "Qxx[1]", "Qxy[1]",
                   "t_plateau[tau]", NULL);
   for (i = 0; i < p.n_psi * p.n_rate * p.R; i++) {
@@ -205,18 +203,16 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig7_fit.tsv --- */
-  t = fig_tsv_open(&a, "fig7_fit.tsv",
-                   "reduced anisotropic model (Eq. D30) fitted to |Q^ss| and Phi^ss - psi "
-                   "(Table III), and the paper's quoted changes at V~xx = 0.05");
+  t = active_tsv_open(&a, &p, "fig7_fit.tsv",
+                      "reduced anisotropic model (Eq. D30) fitted to |Q^ss| and Phi^ss - psi "
+                      "(Table III), and the paper's quoted changes at V~xx = 0.05");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_param(t, "fit",
                 "vx_continuum_fit_reduced on every (psi, v0) point; one pooled uncertainty per "
                 "quantity (RMS of the point SEs); SE scaled by max(1, sqrt(reduced chi2)) = "
                 "%.3g; best of 2 starts (Table III, data-based)",
                 have_fit ? (fr.reduced_chi2 > 1 ? sqrt(fr.reduced_chi2) : 1.0) : NAN);
-  fig_tsv_param(t, "reduced_chi2", "%.4g (dof %zu)", have_fit ? fr.reduced_chi2 : NAN,
-                have_fit ? fr.dof : (size_t)0);
+  active_chi2_param(t, have_fit ? &fr : NULL);
   fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
   printf("fig7: %d x %d, %d angles x %d rates x %d realization(s), %s scale, %.1f s wall for "
          "the sweep\n",

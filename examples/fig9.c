@@ -153,11 +153,10 @@ int main(int argc, char **argv)
   have_rfit = active_fit_reduced(&p, res, &rfit, &rfr, rse) == VX_OK;
 
   /* --- fig9_stress.tsv --- */
-  t = fig_tsv_open(&a, "fig9_stress.tsv",
-                   "steady shear-stress magnitude with active stress under pure shear (paper "
-                   "Fig. 9)");
+  t = active_tsv_open(&a, &p, "fig9_stress.tsv",
+                      "steady shear-stress magnitude with active stress under pure shear (paper "
+                      "Fig. 9)");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_param(t, "columns",
                 "S = |Sigma~^ss| (norm of the averaged tensor); Q, dphi: |Q^ss|, Phi^ss - psi; "
                 "fit_S / paper_S: Eq. D35 at the measured Q, dphi with the fitted (mu_s = %g "
@@ -192,11 +191,10 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig9_model.tsv --- */
-  t = fig_tsv_open(&a, "fig9_model.tsv",
-                   "chained model |Sigma~^ss|(psi, v0): reduced-model elongation into the "
-                   "stress law; block 1: psi grid per rate, block 2: rate grid per angle");
+  t = active_tsv_open(&a, &p, "fig9_model.tsv",
+                      "chained model |Sigma~^ss|(psi, v0): reduced-model elongation into the "
+                      "stress law; block 1: psi grid per rate, block 2: rate grid per angle");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_columns(t, "psi[rad]", "v0[1/tau]", "fit_S[K A0]", "paper_S[K A0]", NULL);
   for (ir = 0; ir < p.n_rate; ir++) {
     for (i = 0; i <= 90; i++) {
@@ -224,17 +222,15 @@ int main(int argc, char **argv)
   if (fig_tsv_close(t) != 0) goto fail;
 
   /* --- fig9_fit.tsv --- */
-  t = fig_tsv_open(&a, "fig9_fit.tsv",
-                   "anisotropic stress law (Eq. D34/D35) fitted to |Sigma~^ss| (Table III)");
+  t = active_tsv_open(&a, &p, "fig9_fit.tsv",
+                      "anisotropic stress law (Eq. D34/D35) fitted to |Sigma~^ss| (Table III)");
   if (!t) goto fail;
-  active_describe(t, &p);
   fig_tsv_param(t, "fit",
                 "vx_continuum_fit_stress, mu_s = %g fixed, xi0, xi1, chi0 free (xi1 multiplies "
                 "(1/2) Tr[p.q], docs/continuum.md); one pooled uncertainty (RMS of the point "
                 "SEs), SE scaled by max(1, sqrt(reduced chi2)) = %.3g; best of 2 starts",
                 mu_s, scale);
-  fig_tsv_param(t, "reduced_chi2", "%.4g (dof %zu)", have_fit ? fr.reduced_chi2 : NAN,
-                have_fit ? fr.dof : (size_t)0);
+  active_chi2_param(t, have_fit ? &fr : NULL);
   fig_tsv_columns(t, "parameter", "value", "se", "paper", "paper_se", NULL);
   printf("fig9: %d x %d, %d angles x %d rates x %d realization(s), %s scale\n", p.nx, p.ny,
          p.n_psi, p.n_rate, p.R, fig_scale_name(a.scale));

@@ -285,3 +285,17 @@ double *active_sweep(const fig_args *a, active_params *p)
   }
   return res;
 }
+
+fig_tsv *active_tsv_open(const fig_args *a, const active_params *p, const char *file,
+                         const char *description)
+{
+  fig_tsv *t = fig_tsv_open(a, file, description);
+  if (t) active_describe(t, p);
+  return t;
+}
+
+void active_chi2_param(fig_tsv *t, const vx_continuum_fit_result *fit)
+{
+  fig_tsv_param(t, "reduced_chi2", "%.4g (dof %zu)", fit ? fit->reduced_chi2 : NAN,
+                fit ? fit->dof : (size_t)0);
+}

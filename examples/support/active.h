@@ -61,6 +61,14 @@ void active_dphi(const active_params *p, const double *results, int ip, int ir, 
 /** Write the parameters as `# key: value` header lines. */
 void active_describe(fig_tsv *t, const active_params *p);
 
+/** fig_tsv_open of OUT/FILE (description: its header) followed by
+ *  active_describe; NULL (with a message) when it cannot be opened. */
+fig_tsv *active_tsv_open(const fig_args *a, const active_params *p, const char *file,
+                         const char *description);
+
+/** The header line `reduced_chi2` of a fit result (NULL: no fit). */
+void active_chi2_param(fig_tsv *t, const vx_continuum_fit_result *fit);
+
 /** Fit the reduced model (beta1..4, lambda0) to |Q^ss| and Phi^ss - psi of
  *  every point (vx_continuum_fit_reduced). Uncertainties: one pooled value
  *  per quantity (RMS of the point SEs), SEs then scaled by
