@@ -14,11 +14,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* Number of inputs so far that the target accepted (a network or
  * checkpoint that loaded, an operation sequence that made at least one
- * successful operation). Each target defines it; the replay driver's
- * --min-accepted N fails when fewer were accepted, which catches a seed
- * corpus gone stale after a file-format change (regenerate it with
- * make_seeds, see docs/reliability.md). */
+ * successful operation), as the target counts them with vxf_accept; the
+ * replay driver's --min-accepted N fails when fewer were accepted, which
+ * catches a seed corpus gone stale after a file-format change (regenerate
+ * it with make_seeds, see docs/reliability.md). */
 long vxf_accepted(void);
+/* Count one more accepted input (once per input). */
+void vxf_accept(void);
 
 /* Print "finding: <message>" on stderr and abort(). */
 void vxf_fail(const char *fmt, ...)
@@ -36,5 +38,9 @@ unsigned char *vxf_read_file(const char *path, size_t *size);
 
 /* Write size bytes to path; 0 on success. */
 int vxf_write_file(const char *path, const void *data, size_t size);
+
+/* Fails unless the files p1 and p2 are byte for byte the same (what: the
+ * round trip, named in the message); removes both. */
+void vxf_same_files(const char *p1, const char *p2, const char *what);
 
 #endif

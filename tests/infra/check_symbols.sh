@@ -21,10 +21,9 @@
 # Only nm, readelf (binutils), awk, sort and comm are used.
 set -euo pipefail
 
-if [ "$#" -lt 5 ]; then
-  echo "usage: $0 LIBRARY FAULT_INJECTION SOVERSION INCLUDE_DIR HEADER..." >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -ge 5 ] -- LIBRARY FAULT_INJECTION SOVERSION INCLUDE_DIR HEADER...
 lib=$1
 fault=$2
 soversion=$3
@@ -32,10 +31,7 @@ incdir=$4
 shift 4
 
 for tool in nm readelf awk sort comm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "SKIP: '$tool' not found (Debian: binutils, mawk, coreutils)"
-    exit 77
-  fi
+  need "$tool" "'$tool' not found (Debian: binutils, mawk, coreutils)"
 done
 if [ ! -f "$lib" ]; then
   echo "FAIL: library '$lib' does not exist" >&2
@@ -49,10 +45,6 @@ esac
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
 # list FILE: print its lines indented (for failure details)
 list() { sed 's/^/       /' "$1"; }
 
@@ -204,5 +196,4 @@ else
   ok "every header in include/vertex/ is listed"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

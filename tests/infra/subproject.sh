@@ -11,31 +11,14 @@
 # environment (set by meson): VX_MESON, VX_SANITIZE (meson's b_sanitize).
 set -euo pipefail
 
-if [ "$#" -ne 1 ]; then
-  echo "usage: $0 SOURCE_ROOT" >&2
-  exit 2
-fi
+# shellcheck source=tests/infra/testlib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"
+usage_unless [ "$#" -eq 1 ] -- SOURCE_ROOT
 root=$1
 meson=${VX_MESON:-}
 sanitize=${VX_SANITIZE:-none}
-if [ -z "$meson" ] || ! command -v "$meson" >/dev/null 2>&1; then
-  echo "SKIP: the meson executable was not found on PATH"
-  exit 77
-fi
-if ! command -v ninja >/dev/null 2>&1; then
-  echo "SKIP: ninja not found (Debian: ninja-build)"
-  exit 77
-fi
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok   $*"; }
-fail() { failed=$((failed + 1)); echo "FAIL $*"; }
-finish() {
-  echo "$passed passed, $failed failed"
-  if [ "$failed" -ne 0 ]; then exit 1; fi
-  exit 0
-}
+need "$meson" "the meson executable was not found on PATH"
+need ninja "ninja not found (Debian: ninja-build)"
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/vx-subproject.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
