@@ -7,6 +7,7 @@ vx_sources = files(
   'energy.c',
   'io.c',
   'newton.c',
+  'chol_lock.c',
   'precond.c',
   'precond_io.c',
   'solver_patches.c',
