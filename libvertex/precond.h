@@ -31,7 +31,7 @@
 
 /* cholmod_factorize_p (no fset) and cholmod_solve2 (no Bset; 1 on success
  * with *X set), serialized against those of other threads when L is
- * supernodal: the BLAS beneath may not be thread-safe (precond.c). */
+ * supernodal: the BLAS beneath may not be thread-safe (chol_lock.c). */
 int vx__chol_factorize(cholmod_sparse *A, double beta[2], cholmod_factor *L, cholmod_common *cm);
 int vx__chol_solve(int sys, cholmod_factor *L, cholmod_dense *B, cholmod_dense **X,
                    cholmod_dense **Y, cholmod_dense **E, cholmod_common *cm);
