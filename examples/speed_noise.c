@@ -312,6 +312,9 @@ static void variant_options(const config *c, const variant *v, vx_protocol_optio
   o->solver = so;
   o->delta_lambda = c->dl;
   o->topology = 1;
+  /* the limit of libvertex 0.3.0's runs of this chart, kept so that their
+   * stored results stay valid (no run at the paper's noise reached it) */
+  o->max_topology_rounds = 20;
   if (v->edit) v->edit(o, so);
 }
 

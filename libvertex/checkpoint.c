@@ -84,7 +84,7 @@ static const vx__cp_field vx__cp_fields[] = {
     {"topology", "options", O_(topology), VX__CP_INT, 0, 1, 1, 0},
     {"record_interval", "options", O_(record_interval), VX__CP_INT, 1, INT_MAX, 1, 0},
     {"max_substep_depth", "options", O_(max_substep_depth), VX__CP_INT, 0, 20, 1, 0},
-    {"max_topology_rounds", "options", O_(max_topology_rounds), VX__CP_INT, 1, INT_MAX, 1, 0},
+    {"max_topology_rounds", "options", O_(max_topology_rounds), VX__CP_INT, 0, INT_MAX, 1, 0},
     {"topo.l_t1", "topology", TO_(l_t1), VX__CP_DOUBLE, 0, 0, 1, 0},
     {"topo.l_new", "topology", TO_(l_new), VX__CP_DOUBLE, 0, 0, 1, 0},
     {"topo.a_min", "topology", TO_(a_min), VX__CP_DOUBLE, 0, 0, 1, 0},

@@ -7,10 +7,19 @@
 #include "solver_patches.h"
 
 #include <limits.h>
+#include <stdio.h>
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
+/* max_topology_rounds = 0: this many rounds per cell of the network, and
+ * at least VX_MIN_TOPOLOGY_ROUNDS. A cascade of T1s (each new bond
+ * collapsing again in the relaxation after it) takes one round per merge:
+ * ~30 rounds in a step at 12x12 with DeltaLambda/Lambda0 = 1 and up to
+ * ~900 at 1.5, where the former fixed limit of 20 failed the step
+ * (docs/reliability.md, "Cascades of T1s"). */
+#define VX_TOPOLOGY_ROUNDS_PER_CELL 8
+#define VX_MIN_TOPOLOGY_ROUNDS 20
 /* integrator_dt = 0: this fraction of xi / (K A0) (vertex/protocol.h) */
 #define VX_AUTO_STEP_FRACTION 0.1
 
@@ -488,13 +497,41 @@ static vx_status vx__local_relax_patches(vx_protocol *p)
   return st;
 }
 
+/* The topology rounds a sub-step may take (max_topology_rounds, or with
+ * 0 its automatic value for the network's present size). */
+static int vx__topology_round_limit(const vx_protocol *p)
+{
+  size_t n;
+  if (p->opt.max_topology_rounds > 0) return p->opt.max_topology_rounds;
+  n = VX_TOPOLOGY_ROUNDS_PER_CELL * p->net->nc;
+  if (n < VX_MIN_TOPOLOGY_ROUNDS) n = VX_MIN_TOPOLOGY_ROUNDS;
+  return n > INT_MAX ? INT_MAX : (int)n;
+}
+
+/* The failure of a sub-step whose topology rounds did not settle; last is
+ * the status of its last relaxation (its message is kept as the cause). */
+static vx_status vx__unsettled(const vx_protocol *p, int rounds, vx_status last)
+{
+  if (last != VX_OK) {
+    char cause[256];
+    snprintf(cause, sizeof cause, "%s", vx_last_error()); /* (the message is rewritten) */
+    return vx__fail(VX_ERR_NOT_CONVERGED,
+                    "topology changes did not settle in %d rounds (max_topology_rounds) at "
+                    "t = %g; the last relaxation: %s",
+                    rounds, p->time, cause);
+  }
+  return vx__fail(VX_ERR_NOT_CONVERGED,
+                  "topology changes did not settle in %d rounds (max_topology_rounds) at t = %g",
+                  rounds, p->time);
+}
+
 /* A quasistatic sub-step between global force balances: the box moved
  * affinely, the patches relax, topology rounds as in vx__substep with
  * local relaxations after each. */
 static vx_status vx__local_substep(vx_protocol *p)
 {
   vx_status st;
-  int round;
+  int round, limit;
   vx_relax_stats pred;
   memset(&pred, 0, sizeof pred);
   {
@@ -520,15 +557,15 @@ static vx_status vx__local_substep(vx_protocol *p)
   }
   if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
   if (!p->opt.topology) return VX_OK;
-  for (round = 0; round < p->opt.max_topology_rounds; round++) {
+  limit = vx__topology_round_limit(p);
+  for (round = 0; round < limit; round++) {
     int changed = 0;
     if ((st = vx__topology_round(p, &changed)) != VX_OK) return st;
     if (!changed) return VX_OK;
     if ((st = vx__local_relax_patches(p)) != VX_OK) return st;
     if ((st = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return st;
   }
-  return vx__fail(VX_ERR_NOT_CONVERGED, "topology changes did not settle in %d rounds at t = %g",
-                  p->opt.max_topology_rounds, p->time);
+  return vx__unsettled(p, limit, VX_OK);
 }
 
 /* One sub-step of length dt ending at t_end: box, force balance, topology
@@ -537,7 +574,7 @@ static vx_status vx__local_substep(vx_protocol *p)
 static vx_status vx__substep(vx_protocol *p, double dt, double t_end)
 {
   vx_status st;
-  int round;
+  int round, limit;
   double t0 = vx__now();
   st = vx__box_step(p, dt);
   p->t_box += vx__now() - t0;
@@ -562,7 +599,8 @@ static vx_status vx__substep(vx_protocol *p, double dt, double t_end)
     if (ob != VX_OK) return ob;
   }
   if (!p->opt.topology) return st;
-  for (round = 0; round < p->opt.max_topology_rounds; round++) {
+  limit = vx__topology_round_limit(p);
+  for (round = 0; round < limit; round++) {
     int changed = 0;
     vx_status ts = vx__topology_round(p, &changed);
     if (ts != VX_OK) return ts;
@@ -571,10 +609,7 @@ static vx_status vx__substep(vx_protocol *p, double dt, double t_end)
     if (st != VX_OK && st != VX_ERR_NOT_CONVERGED) return st;
     if ((ts = vx__notify(p, VX_PHASE_RELAXED)) != VX_OK) return ts;
   }
-  return st == VX_OK ? vx__fail(VX_ERR_NOT_CONVERGED,
-                                "topology changes did not settle in %d rounds at t = %g",
-                                p->opt.max_topology_rounds, p->time)
-                     : st;
+  return vx__unsettled(p, limit, st);
 }
 
 /* Swap the contents of two networks (the caller's handle stays valid). */

@@ -9,7 +9,6 @@
 #include <string.h>
 
 #define VX_DEFAULT_SUBSTEP_DEPTH 6
-#define VX_DEFAULT_TOPOLOGY_ROUNDS 20
 /* the far field is balanced every this many steps (vertex/protocol.h) */
 #define VX_DEFAULT_GLOBAL_INTERVAL 1
 #define VX_DEFAULT_LOCAL_BOND 0.1 /* sqrt(A0) */
@@ -31,7 +30,7 @@ void vx_protocol_options_init(vx_protocol_options *o)
   o->solver = NULL; /* vx_solver_options_init() */
   o->record_interval = 1;
   o->max_substep_depth = VX_DEFAULT_SUBSTEP_DEPTH;
-  o->max_topology_rounds = VX_DEFAULT_TOPOLOGY_ROUNDS;
+  o->max_topology_rounds = 0; /* automatic: vx__topology_round_limit */
   o->dynamics = VX_DYNAMICS_QUASISTATIC;
   o->friction = VX_DEFAULT_FRICTION;
   o->integrator_dt = 0;
@@ -100,8 +99,9 @@ vx_status vx__protocol_validate(const vx_protocol_options *o)
   if (o->max_substep_depth < 0 || o->max_substep_depth > 20)
     return vx__fail(VX_ERR_INVALID_ARG, "max_substep_depth = %d must be in [0, 20]",
                     o->max_substep_depth);
-  if (o->max_topology_rounds < 1)
-    return vx__fail(VX_ERR_INVALID_ARG, "max_topology_rounds = %d must be >= 1",
+  if (o->max_topology_rounds < 0)
+    return vx__fail(VX_ERR_INVALID_ARG,
+                    "max_topology_rounds = %d must be >= 0 (0: automatic)",
                     o->max_topology_rounds);
   if (o->global_interval < 1)
     return vx__fail(VX_ERR_INVALID_ARG, "global_interval = %d must be >= 1", o->global_interval);

@@ -271,6 +271,10 @@ static void test_large_shear_step(void)
   vx_protocol_options_init(&o);
   o.dt = 1.0;
   o.seed = 3;
+  /* the former fixed round limit, under which the cascade of T1s of one
+   * such step does not settle and the step is sub-stepped (this test's
+   * subject); with the automatic limit it settles in one step */
+  o.max_topology_rounds = 20;
   VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol");
   vx_protocol_set_box(p, VX_BOX_PURE_SHEAR, 0.5);
   for (i = 0; i < 6 && r == VX_OK; i++) {

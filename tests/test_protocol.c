@@ -1044,6 +1044,49 @@ static void test_ou_stats(void)
   ou_stats(0.001, 40);
 }
 
+/* A cascade of T1s (issue: high noise). At DeltaLambda/Lambda0 = 1.5 an
+ * 8x8 network needs more than 20 topology rounds in some steps (each
+ * round merges the bonds that collapsed in the relaxation before, and new
+ * bonds with a high drawn tension collapse again): the former fixed limit
+ * of 20 failed the step even with 64 sub-steps at t ~ 0.15 for every
+ * seed tried; the automatic limit (0, 8 rounds per cell) runs through.
+ * Asserted: the failure with 20 names the rounds, leaves a valid network,
+ * and the default completes 0.4 tau with a valid network and T1s. */
+static void test_t1_cascade(void)
+{
+  vx_network *net;
+  vx_protocol *p = NULL;
+  vx_protocol_options o;
+  vx_observables ob;
+  vx_status st;
+  vx_network_create_hexagonal(&net, 8, 8, NULL);
+  vx_protocol_options_init_paper(&o);
+  VXT_CHECK(o.max_topology_rounds == 0, "automatic rounds by default (%d)", o.max_topology_rounds);
+  o.delta_lambda = 0.18;
+  o.max_topology_rounds = 20;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol, 20 rounds");
+  st = vx_protocol_advance(p, 0.4);
+  VXT_STATUS(st, VX_ERR_NOT_CONVERGED, "a cascade beyond 20 rounds fails the step");
+  VXT_CHECK(strstr(vx_last_error(), "did not settle in 20 rounds") != NULL, "message: %s",
+            vx_last_error());
+  VXT_STATUS(vx_network_check(net), VX_OK, "network valid after the failed step");
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+
+  vx_network_create_hexagonal(&net, 8, 8, NULL);
+  vx_protocol_options_init_paper(&o);
+  o.delta_lambda = 0.18;
+  VXT_STATUS(vx_protocol_create(&p, net, &o), VX_OK, "protocol, automatic rounds");
+  VXT_STATUS(vx_protocol_advance(p, 0.4), VX_OK, "the cascade settles with automatic rounds");
+  ob.struct_size = sizeof ob;
+  VXT_STATUS(vx_protocol_observables(p, &ob), VX_OK, "observables");
+  VXT_NEAR(ob.time, 0.4, 1e-9, "time reached");
+  VXT_CHECK(ob.counts.t1 > 0 && isfinite(ob.energy), "T1s (%zu) and a finite energy", ob.counts.t1);
+  VXT_STATUS(vx_network_check(net), VX_OK, "network valid");
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
 static const vxt_case cases[] = {
     VXT_CASE(test_options_0_3),
     VXT_CASE(test_stationary_tensions),
@@ -1057,6 +1100,7 @@ static const vxt_case cases[] = {
     VXT_CASE(test_ou_step),
     VXT_CASE(test_checkpoint_topology),
     VXT_CASE(test_ou_stats),
+    VXT_CASE(test_t1_cascade),
     VXT_CASE(test_pure_shear),
     VXT_CASE(test_simple_shear),
     VXT_CASE(test_checkpoint),

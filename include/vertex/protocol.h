@@ -70,7 +70,7 @@ typedef struct vx_protocol_options {
   const vx_solver_options *solver; /**< Force balance options, read (copied) by vx_protocol_create(); borrowed only for that call. NULL (default) means the defaults of vx_solver_options_init(). A pointer since 0.3, as topo. */
   int record_interval;       /**< The observer is called every this many steps. Default 1. */
   int max_substep_depth;     /**< A failing step is halved up to this many times (2^depth sub-steps). Default 6. */
-  int max_topology_rounds;   /**< Topology/relaxation rounds per step before giving up. Default 20. */
+  int max_topology_rounds;   /**< Topology/relaxation rounds per sub-step before the step fails with VX_ERR_NOT_CONVERGED ("topology changes did not settle"). Each round applies the topology changes and relaxes again; a cascade of T1s takes one round per collapsing bond. 0 (default since 0.3; was 20) means automatic: 8 rounds per cell of the network, at least 20 (a 12x12 network at DeltaLambda/Lambda0 = 1.5 needed up to ~900 in one step; docs/reliability.md). Must be >= 0. */
   /* since 0.2 */
   vx_dynamics dynamics;      /**< VX_DYNAMICS_QUASISTATIC (default) or VX_DYNAMICS_OVERDAMPED; the solver options are unused with the latter. */
   double friction;           /**< Overdamped dynamics: vertex friction xi [K A0 tau_Lambda] (a force K A0^{3/2} moves a vertex by sqrt(A0) in xi/(K A0) tau_Lambda). Default 1e-3: cell-scale relaxation takes ~xi/(K A0) = 10^-3 tau_Lambda, close to the quasistatic limit. Must be finite and > 0. */

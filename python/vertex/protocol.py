@@ -32,7 +32,7 @@ class ProtocolOptions(Options):
         "topology": "apply T1s, extrusions and divisions (False freezes the topology)",
         "record_interval": "observers get STEP_END every this many steps",
         "max_substep_depth": "a failing step is halved up to this many times",
-        "max_topology_rounds": "topology/relaxation rounds per step before giving up",
+        "max_topology_rounds": "topology/relaxation rounds per sub-step before giving up (0: automatic, 8 per cell, at least 20)",
         "dynamics": "quasistatic (force balance, the paper's model) or overdamped",
         "friction": "overdamped: vertex friction xi [K A0 tau_Lambda]",
         "integrator_dt": "overdamped: largest Euler step [tau_Lambda]; 0: 0.1 xi/(K A0)",

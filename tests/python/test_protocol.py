@@ -12,7 +12,7 @@ import vertex
 def test_defaults_are_the_c_defaults(hexnet):
     d = vertex.ProtocolOptions.defaults()
     expect = {"dt": 0.01, "tau": 1.0, "delta_lambda": 0.06, "seed": 1, "topology": True,
-              "record_interval": 1, "max_substep_depth": 6, "max_topology_rounds": 20,
+              "record_interval": 1, "max_substep_depth": 6, "max_topology_rounds": 0,
               "dynamics": vertex.Dynamics.QUASISTATIC, "friction": 1e-3, "integrator_dt": 0.0}
     for k, v in expect.items():
         assert d[k] == v, k
