@@ -35,6 +35,7 @@ fig_programs = {
   'fig9': ['fig9.c'],
   'speed': ['speed.c', 'speed_relax.c', 'speed_protocol.c', 'speed_scaling.c'],
   'speed_noise': ['speed_noise.c'],
+  'stability': ['stability.c'],
 }
 fig_built = []
 foreach name, srcs : fig_programs
