@@ -478,6 +478,12 @@ static vx_status vx__hex_ground_side(const vx_mechanics *m, double *side)
   double a1 = sqrt(2.0 * m->A0 / (3.0 * sqrt(3.0)));
   double hi = a1, lo = 0;
   int i, found = 0;
+  if (m->Lambda0 == 0 && m->Gamma == 0) {
+    /* W = K/2 (A - A0)^2 alone: the hexagon of area A0 is a minimum (a
+     * degenerate one: every shape of that area is), not a W without bound */
+    *side = a1;
+    return VX_OK;
+  }
   if (m->Lambda0 < 0) {
     /* negative tension: W can decrease beyond A0; search further out */
     hi = 4.0 * a1;

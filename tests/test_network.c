@@ -86,6 +86,17 @@ static void test_ground_state(void)
     free(x1);
   }
   vx_network_destroy(net);
+  /* Lambda0 = Gamma = 0: W = K/2 (A - A0)^2 alone, whose minimum is every
+   * cell at area A0 (degenerate in shape). 0.3.0 refused it as "W decreases
+   * without bound" (the stability map's finding 2, docs/reliability.md). */
+  m.Lambda0 = 0;
+  m.Gamma = 0;
+  VXT_STATUS(vx_network_create_hexagonal(&net, 4, 4, &m), VX_OK, "Lambda0 = Gamma = 0 hexagons");
+  VXT_NEAR(vx_network_cell_area(net, 5), m.A0, 1e-12, "their cells at A0");
+  VXT_NEAR(vx_network_energy(net), 0, 1e-20, "W = 0, the minimum");
+  VXT_CHECK(vx_network_max_force(net) < 1e-12, "force balanced (f_max %.2e)",
+            vx_network_max_force(net));
+  vx_network_destroy(net);
 }
 
 static void test_bad_input(void)
