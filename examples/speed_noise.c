@@ -50,7 +50,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/types.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -1376,6 +1375,15 @@ static double pick(double v, double smoke, double quick, double paper, fig_scale
   return s == FIG_SMOKE ? smoke : s == FIG_QUICK ? quick : paper;
 }
 
+/* Part k of n of the sweep (a fig_fork_parts part, in its own process). */
+static int run_part_fn(void *ctx, int k, int n)
+{
+  config *c = ctx;
+  c->part = k;
+  c->nparts = n;
+  return run_part(c);
+}
+
 int main(int argc, char **argv)
 {
   /* paper: 12 x 100 tau per variant and box, the pilot estimate for
@@ -1475,39 +1483,10 @@ int main(int argc, char **argv)
   if (st != 0) return fig_finish(&c.a, 1);
 
   /* the sweep */
-  if (c.procs > 1) {
-    pid_t *pid = calloc((size_t)c.procs, sizeof *pid);
-    int k, failed = 0;
-    if (!pid) return fig_finish(&c.a, 1);
-    fflush(stdout);
-    fflush(stderr);
-    for (k = 0; k < c.procs; k++) {
-      pid[k] = fork();
-      if (pid[k] < 0) {
-        fprintf(stderr, PROG ": error: fork: %s\n", strerror(errno));
-        failed = 1;
-        break;
-      }
-      if (pid[k] == 0) {
-        c.part = k;
-        c.nparts = c.procs;
-        _exit(run_part(&c) == 0 ? 0 : 1);
-      }
-    }
-    for (k = 0; k < c.procs; k++) {
-      int ws;
-      if (pid[k] <= 0) continue;
-      while (waitpid(pid[k], &ws, 0) < 0 && errno == EINTR) {
-      }
-      if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) failed = 1;
-    }
-    free(pid);
-    if (failed) {
+  if (c.procs > 1 ? fig_fork_parts(c.procs, run_part_fn, &c, PROG) != 0 : run_part(&c) != 0) {
+    if (c.procs > 1)
       fprintf(stderr, PROG ": error: a part failed (finished runs are kept in %s/runs)\n",
               c.a.out);
-      return fig_finish(&c.a, 1);
-    }
-  } else if (run_part(&c) != 0) {
     return fig_finish(&c.a, 1);
   }
 

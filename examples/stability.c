@@ -316,6 +316,21 @@ static void run_key(const config *c, const point *p, char *buf, size_t size)
            g->yl[p->iy], p->seed);
 }
 
+/* Closes f, the temporary file tmp, and renames it to path: 0, or -1 with
+ * a message (tmp removed). The write is atomic for a reader of path. */
+static int commit_file(FILE *f, const char *tmp, const char *path)
+{
+  int bad = fflush(f) != 0 || ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (!bad && rename(tmp, path) != 0) bad = 1;
+  if (bad) {
+    fprintf(stderr, PROG ": error: writing %s failed: %s\n", path, strerror(errno));
+    remove(tmp);
+    return -1;
+  }
+  return 0;
+}
+
 /* ======================================================= result files === */
 
 #define RES_MAGIC "# stability-result v1"
@@ -339,7 +354,6 @@ static int save_result(const config *c, const point *p, const result *r)
   char path[PATH_LEN], tmp[PATH_LEN + 32], key[256], def[512];
   scene s;
   FILE *f;
-  int bad;
   if (res_path(c, p, path, sizeof path) != 0) return -1;
   run_key(c, p, key, sizeof key);
   point_scene(p, &s);
@@ -360,15 +374,7 @@ static int save_result(const config *c, const point *p, const result *r)
   put(f, r->shape);
   put(f, r->max_force);
   fprintf(f, "\t%d\t%s\n# end\n", r->sig, r->msg);
-  bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) != 0) bad = 1;
-  if (bad) {
-    fprintf(stderr, PROG ": error: writing %s failed: %s\n", path, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
+  return commit_file(f, tmp, path);
 }
 
 /* 1 loaded, 0 absent or stale (a note says why, unless quiet). */
@@ -758,7 +764,7 @@ static void gp_string(FILE *f, const char *s)
 static int write_grids_gp(const config *c)
 {
   char path[PATH_LEN], tmp[PATH_LEN + 8];
-  int g, n = 0, k, bad;
+  int g, n = 0, k;
   FILE *f;
   if (fig_out_path(&c->a, "stability_grids.gp", path, sizeof path) != 0) return -1;
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -802,15 +808,7 @@ static int write_grids_gp(const config *c)
     fprintf(f, "\nNX[%d] = %d\nNY[%d] = %d\n", k, gr->nx, k, gr->ny);
     k++;
   }
-  bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) != 0) bad = 1;
-  if (bad) {
-    fprintf(stderr, PROG ": error: writing %s failed: %s\n", path, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
+  return commit_file(f, tmp, path);
 }
 
 /* Writes the tables and plots from the results on disk. Returns 0 (every
@@ -1060,6 +1058,9 @@ static const char *own_help =
   "exit status: 0 every run ok or a documented error; 2 some run crashed, hung, gave NaN or\n"
   "an invalid network (tables written); 1 an error of the program\n";
 
+/* run_part as a fig_fork_parts part. */
+static int run_part_fn(void *ctx, int k, int n) { return run_part(ctx, k, n); }
+
 int main(int argc, char **argv)
 {
   static const int realizations[3] = {1, 2, 3};
@@ -1167,36 +1168,10 @@ int main(int argc, char **argv)
   fprintf(stderr, PROG ": %d runs (%dx%d, %g tau each, timeout %g s), %d worker process%s\n",
           c.npts, c.n, c.n, c.T, c.timeout, c.procs, c.procs > 1 ? "es" : "");
 
-  if (c.procs > 1) {
-    pid_t *pid = calloc((size_t)c.procs, sizeof *pid);
-    int k, failed = 0;
-    if (!pid) return fig_finish(&c.a, 1);
-    fflush(stdout);
-    fflush(stderr);
-    for (k = 0; k < c.procs; k++) {
-      pid[k] = fork();
-      if (pid[k] < 0) {
-        fprintf(stderr, PROG ": error: fork: %s\n", strerror(errno));
-        failed = 1;
-        break;
-      }
-      if (pid[k] == 0) _exit(run_part(&c, k, c.procs) == 0 ? 0 : 1);
-    }
-    for (k = 0; k < c.procs; k++) {
-      int ws;
-      if (pid[k] <= 0) continue;
-      while (waitpid(pid[k], &ws, 0) < 0 && errno == EINTR) {
-      }
-      if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) failed = 1;
-    }
-    free(pid);
-    if (failed) {
+  if (fig_fork_parts(c.procs, run_part_fn, &c, PROG) != 0) {
+    if (c.procs > 1)
       fprintf(stderr, PROG ": error: a worker failed (finished runs are kept in %s/runs)\n",
               c.a.out);
-      free(c.pts);
-      return fig_finish(&c.a, 1);
-    }
-  } else if (run_part(&c, 0, 1) != 0) {
     free(c.pts);
     return fig_finish(&c.a, 1);
   }

@@ -23,6 +23,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <sys/wait.h>
 
 #ifdef FIG_HAVE_MPI
 #include <mpi.h>
@@ -438,5 +439,34 @@ int fig_run_ensemble(const fig_args *a, const char *tag, int n_tasks, int n_resu
   if (failed)
     fprintf(stderr, "%s: error: sweep %s did not finish (finished realizations are kept in %s)\n",
             a->name, tag, runs);
+  return failed ? -1 : 0;
+}
+
+int fig_fork_parts(int n, int (*part)(void *ctx, int k, int n), void *ctx, const char *prog)
+{
+  pid_t *pid;
+  int k, failed = 0;
+  if (n <= 1) return part(ctx, 0, 1) == 0 ? 0 : -1;
+  pid = calloc((size_t)n, sizeof *pid);
+  if (!pid) return -1;
+  fflush(stdout);
+  fflush(stderr);
+  for (k = 0; k < n; k++) {
+    pid[k] = fork();
+    if (pid[k] < 0) {
+      fprintf(stderr, "%s: error: fork: %s\n", prog, strerror(errno));
+      failed = 1;
+      break;
+    }
+    if (pid[k] == 0) _exit(part(ctx, k, n) == 0 ? 0 : 1);
+  }
+  for (k = 0; k < n; k++) {
+    int ws;
+    if (pid[k] <= 0) continue;
+    while (waitpid(pid[k], &ws, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) failed = 1;
+  }
+  free(pid);
   return failed ? -1 : 0;
 }

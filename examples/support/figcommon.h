@@ -175,4 +175,9 @@ int fig_out_path(const fig_args *a, const char *file, char *buf, size_t size);
 /** Wall-clock seconds (monotonic). */
 double fig_now(void);
 
+/* Runs part(ctx, k, n) in n forked processes, k = 0..n-1 (n <= 1: in this
+ * process), and waits for them. 0 if every part returned 0; -1 otherwise
+ * (a fork error is printed with the program name prog). */
+int fig_fork_parts(int n, int (*part)(void *ctx, int k, int n), void *ctx, const char *prog);
+
 #endif
