@@ -432,7 +432,7 @@ static int save_result(const config *c, const char *key, unsigned long seed, con
 {
   char path[PATH_LEN], tmp[PATH_LEN + 32];
   FILE *f;
-  int k, bad;
+  int k;
   if (res_path(c, key, seed, path, sizeof path) != 0) return -1;
   snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
   f = fopen(tmp, "w");
@@ -444,15 +444,7 @@ static int save_result(const config *c, const char *key, unsigned long seed, con
           vx_version(), opts);
   for (k = 0; k < n; k++) fprintf(f, "%a\n", row[k]);
   fprintf(f, "# end\n");
-  bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) != 0) bad = 1;
-  if (bad) {
-    fprintf(stderr, PROG ": error: writing %s failed: %s\n", path, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
+  return fig_commit_file(f, tmp, path, PROG);
 }
 
 /* ======================================================== preparation === */

@@ -316,21 +316,6 @@ static void run_key(const config *c, const point *p, char *buf, size_t size)
            g->yl[p->iy], p->seed);
 }
 
-/* Closes f, the temporary file tmp, and renames it to path: 0, or -1 with
- * a message (tmp removed). The write is atomic for a reader of path. */
-static int commit_file(FILE *f, const char *tmp, const char *path)
-{
-  int bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) != 0) bad = 1;
-  if (bad) {
-    fprintf(stderr, PROG ": error: writing %s failed: %s\n", path, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
-}
-
 /* ======================================================= result files === */
 
 #define RES_MAGIC "# stability-result v1"
@@ -374,7 +359,7 @@ static int save_result(const config *c, const point *p, const result *r)
   put(f, r->shape);
   put(f, r->max_force);
   fprintf(f, "\t%d\t%s\n# end\n", r->sig, r->msg);
-  return commit_file(f, tmp, path);
+  return fig_commit_file(f, tmp, path, PROG);
 }
 
 /* 1 loaded, 0 absent or stale (a note says why, unless quiet). */
@@ -808,7 +793,7 @@ static int write_grids_gp(const config *c)
     fprintf(f, "\nNX[%d] = %d\nNY[%d] = %d\n", k, gr->nx, k, gr->ny);
     k++;
   }
-  return commit_file(f, tmp, path);
+  return fig_commit_file(f, tmp, path, PROG);
 }
 
 /* Writes the tables and plots from the results on disk. Returns 0 (every

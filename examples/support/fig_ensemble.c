@@ -470,3 +470,16 @@ int fig_fork_parts(int n, int (*part)(void *ctx, int k, int n), void *ctx, const
   free(pid);
   return failed ? -1 : 0;
 }
+
+int fig_commit_file(FILE *f, const char *tmp, const char *path, const char *prog)
+{
+  int bad = fflush(f) != 0 || ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (!bad && rename(tmp, path) != 0) bad = 1;
+  if (bad) {
+    fprintf(stderr, "%s: error: writing %s failed: %s\n", prog, path, strerror(errno));
+    remove(tmp);
+    return -1;
+  }
+  return 0;
+}

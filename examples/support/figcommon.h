@@ -175,6 +175,11 @@ int fig_out_path(const fig_args *a, const char *file, char *buf, size_t size);
 /** Wall-clock seconds (monotonic). */
 double fig_now(void);
 
+/* Flushes and closes f, written as the temporary file tmp, and renames it
+ * to path, so that a reader of path sees the old file or the whole new
+ * one. 0, or -1 with a message prefixed by prog (tmp removed). */
+int fig_commit_file(FILE *f, const char *tmp, const char *path, const char *prog);
+
 /* Runs part(ctx, k, n) in n forked processes, k = 0..n-1 (n <= 1: in this
  * process), and waits for them. 0 if every part returned 0; -1 otherwise
  * (a fork error is printed with the program name prog). */

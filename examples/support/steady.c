@@ -193,7 +193,7 @@ static int steady_write_sidecar(const char *ckpt, double time, int n_max,
                                 const char *who)
 {
   char path[4096], tmp[4200];
-  int j, a, bad;
+  int j, a;
   FILE *f;
   if (steady_sidecar(path, sizeof path, ckpt) != 0) return -1;
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -209,15 +209,7 @@ static int steady_write_sidecar(const char *ckpt, double time, int n_max,
   for (j = 0; j < st->k; j++)
     for (a = 0; a < 7; a++) fprintf(f, "%a%c", arr[a][j], a == 6 ? '\n' : ' ');
   fprintf(f, "end\n");
-  bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) != 0) bad = 1;
-  if (bad) {
-    fprintf(stderr, "%s: writing %s failed: %s\n", who, path, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
+  return fig_commit_file(f, tmp, path, who);
 }
 
 /* Remove C.steady (after the run, or when it is stale). */
