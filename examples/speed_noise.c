@@ -987,6 +987,7 @@ static int write_dt_limit(const config *c, const summary *sum)
   for (box = 0; box < NBOX; box++)
     for (j = 0; j < NOBS; j++) {
       if (!reported[box][j]) continue;
+      int n_all = -1; /* the points of the full range: a range with as many is the same fit */
       for (range = 0; range < 2; range++) {
         double dmax = range == 0 ? INFINITY : 2 * dt_ref, a, b, sa, sb, chi2;
         int n = 0;
@@ -998,6 +999,8 @@ static int write_dt_limit(const config *c, const summary *sum)
           sd[n] = s->se[j];
           n++;
         }
+        if (range == 0) n_all = n;
+        else if (n == n_all) continue;
         if (line_fit(x, y, sd, n, &a, &b, &sa, &sb, &chi2) != 0) continue;
         if (f) {
           double bias = 100 * b * dt_ref / fabs(a), bias_se = 100 * sb * dt_ref / fabs(a);
