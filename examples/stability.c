@@ -746,6 +746,22 @@ static void gp_string(FILE *f, const char *s)
   fputc('"', f);
 }
 
+/* "\nVAR[k] = " and the gnuplot command "set AXIS ('label' 0, ...)" as a
+ * string: the tic labels of one axis of grid k. */
+static void gp_tics(FILE *f, const char *var, int k, const char *axis, const char *const *labels,
+                    int n)
+{
+  char tics[1024];
+  size_t len = (size_t)snprintf(tics, sizeof tics, "set %s (", axis);
+  int i;
+  for (i = 0; i < n && len < sizeof tics; i++)
+    len += (size_t)snprintf(tics + len, sizeof tics - len, "%s'%s' %d", i ? ", " : "", labels[i],
+                            i);
+  if (len < sizeof tics) snprintf(tics + len, sizeof tics - len, ")");
+  fprintf(f, "\n%s[%d] = ", var, k);
+  gp_string(f, tics);
+}
+
 static int write_grids_gp(const config *c)
 {
   char path[PATH_LEN], tmp[PATH_LEN + 8];
@@ -764,9 +780,6 @@ static int write_grids_gp(const config *c)
           "array XT[%d]\narray YT[%d]\narray NX[%d]\narray NY[%d]\n", n, n, n, n, n, n, n, n, n);
   for (g = 0, k = 1; g < NGRID; g++) {
     const grid *gr = &grids[g];
-    char tics[1024];
-    size_t len;
-    int i;
     if (!c->gsel[g]) continue;
     fprintf(f, "G[%d] = ", k);
     gp_string(f, gr->name);
@@ -776,20 +789,8 @@ static int write_grids_gp(const config *c)
     gp_string(f, gr->xname);
     fprintf(f, "\nYL[%d] = ", k);
     gp_string(f, gr->yname);
-    len = (size_t)snprintf(tics, sizeof tics, "set xtics (");
-    for (i = 0; i < gr->nx && len < sizeof tics; i++)
-      len += (size_t)snprintf(tics + len, sizeof tics - len, "%s'%s' %d", i ? ", " : "",
-                              gr->xl[i], i);
-    if (len < sizeof tics) snprintf(tics + len, sizeof tics - len, ")");
-    fprintf(f, "\nXT[%d] = ", k);
-    gp_string(f, tics);
-    len = (size_t)snprintf(tics, sizeof tics, "set ytics (");
-    for (i = 0; i < gr->ny && len < sizeof tics; i++)
-      len += (size_t)snprintf(tics + len, sizeof tics - len, "%s'%s' %d", i ? ", " : "",
-                              gr->yl[i], i);
-    if (len < sizeof tics) snprintf(tics + len, sizeof tics - len, ")");
-    fprintf(f, "\nYT[%d] = ", k);
-    gp_string(f, tics);
+    gp_tics(f, "XT", k, "xtics", gr->xl, gr->nx);
+    gp_tics(f, "YT", k, "ytics", gr->yl, gr->ny);
     fprintf(f, "\nNX[%d] = %d\nNY[%d] = %d\n", k, gr->nx, k, gr->ny);
     k++;
   }

@@ -341,8 +341,8 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
   p->diag_slot = vx__malloc_array(2 * nv, sizeof(int));
   p->scratch = vx__malloc_array(4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
                                 sizeof(double));
-  if (!pairs || !verts || !cnt || !dof || !where || !p->colptr || !p->cell_slot_start || !p->cell_slot ||
-      !p->bond_slot || !p->diag_slot || !p->scratch) {
+  if (!pairs || !verts || !cnt || !dof || !where || !p->colptr || !p->cell_slot_start ||
+      !p->cell_slot || !p->bond_slot || !p->diag_slot || !p->scratch) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }

@@ -478,21 +478,18 @@ static vx_status vx__hex_ground_side(const vx_mechanics *m, double *side)
   double a1 = sqrt(2.0 * m->A0 / (3.0 * sqrt(3.0)));
   double hi = a1, lo = 0;
   int i, found = 0;
-  if (m->Lambda0 == 0 && m->Gamma == 0) {
-    /* W = K/2 (A - A0)^2 alone: the hexagon of area A0 is a minimum (a
-     * degenerate one: every shape of that area is), not a W without bound */
-    *side = a1;
-    return VX_OK;
-  }
   if (m->Lambda0 < 0) {
     /* negative tension: W can decrease beyond A0; search further out */
     hi = 4.0 * a1;
     while (vx__hex_dW(m, hi) <= 0 && hi < 1e6 * a1) hi *= 2.0;
+    if (vx__hex_dW(m, hi) <= 0)
+      return vx__fail(VX_ERR_INVALID_ARG, "no hexagonal ground state: W decreases without bound "
+                                          "(Lambda0 = %g, Gamma = %g, K = %g)",
+                      m->Lambda0, m->Gamma, m->K);
   }
-  if (vx__hex_dW(m, hi) <= 0)
-    return vx__fail(VX_ERR_INVALID_ARG, "no hexagonal ground state: W decreases without bound "
-                                        "(Lambda0 = %g, Gamma = %g, K = %g)",
-                    m->Lambda0, m->Gamma, m->K);
+  /* (with Lambda0 >= 0, dW/da >= 0 at a1; = 0 only for Lambda0 = Gamma = 0,
+   * where W = K/2 (A - A0)^2 alone has its degenerate minimum at A = A0:
+   * the scan and bisection below find it) */
   for (i = scan - 1; i >= 1; i--) {
     double a = hi * i / scan;
     if (vx__hex_dW(m, a) < 0) {

@@ -448,7 +448,10 @@ int fig_fork_parts(int n, int (*part)(void *ctx, int k, int n), void *ctx, const
   int k, failed = 0;
   if (n <= 1) return part(ctx, 0, 1) == 0 ? 0 : -1;
   pid = calloc((size_t)n, sizeof *pid);
-  if (!pid) return -1;
+  if (!pid) {
+    fprintf(stderr, "%s: error: out of memory for %d worker processes\n", prog, n);
+    return -1;
+  }
   fflush(stdout);
   fflush(stderr);
   for (k = 0; k < n; k++) {
