@@ -26,6 +26,7 @@ vx_sources = files(
   'eventlog.c',
   'topology.c',
   'topology_edit.c',
+  'topology_layout.c',
   'topology_ops.c',
   'protocol.c',
   'protocol_options.c',

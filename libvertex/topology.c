@@ -333,6 +333,20 @@ static vx_status vx__pass_class_end(vx__pass *ps, vx_event_class cls)
   return VX_OK;
 }
 
+/* A T1 class whose merges all split back the way they came (and nothing
+ * else changed since the last commit) leaves the topology it found: give
+ * it back its indices too, so that solvers keep their pattern and factor
+ * (topology_layout.c). */
+static vx_status vx__pass_reverted_layout(vx__pass *ps)
+{
+  const vx_event_counts *c = &ps->cnt;
+  int restored;
+  if (c->t1_reverted == 0 || c->t1_reverted != c->merges || c->t1 || c->splits ||
+      c->extrusions || c->divisions)
+    return VX_OK;
+  return vx__layout_restore(ps->work, ps->net, &restored);
+}
+
 /* The classes of a pass in the order the triangulation analyser books them
  * (docs/triangles.md section 9, step 4): extrusions, the T1 class (merges, then
  * splits of every high-order vertex, extrusion vertices included), and the
@@ -355,6 +369,7 @@ static vx_status vx__pass_run(vx__pass *ps, const vx_topology_options *o, const 
                                                &ps->cnt.merges)) != VX_OK)
     return st;
   if ((st = vx__stage_splits(&ps->work, o, rng, time, &ps->log, &ps->cnt)) != VX_OK ||
+      (st = vx__pass_reverted_layout(ps)) != VX_OK ||
       (st = vx__pass_class_end(ps, VX_EVENT_CLASS_T1)) != VX_OK)
     return st;
   if (o->constant_cell_number && extruded > 0) {

@@ -56,6 +56,13 @@ int vx__ring_rotate(vx__ring *r, int e);
 /* 1 if the n ints are pairwise distinct. */
 int vx__distinct(const int *a, size_t n);
 
+/* If w has ref's topology under other vertex and bond indices (the state
+ * after merges that all split back the way they came), renumber and
+ * reorient w's vertices and bonds onto ref's layout and set *restored = 1;
+ * otherwise leave w as it is (*restored = 0). Positions, ids, tensions and
+ * every unwrapped bond vector are kept (topology_layout.c). */
+vx_status vx__layout_restore(vx_network *w, const vx_network *ref, int *restored);
+
 /* ---------------------------------------------------------------------- */
 /* Geometry on the periodic box                                            */
 

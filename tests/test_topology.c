@@ -77,6 +77,25 @@ static int same_topology(const vx_network *a, const vx_network *b)
   return 1;
 }
 
+/* The same indexed topology: bond ends, cell edge lists and (except the
+ * two ends of bond b, which a merge and its split renew) vertex ids, index
+ * by index. A merge split back the way it came leaves this
+ * (topology_layout.c), so that solvers keep their sparsity pattern. */
+static int same_layout(const vx_network *a, const vx_network *b, size_t bond)
+{
+  size_t v;
+  if (a->nv != b->nv || a->nb != b->nb || a->nc != b->nc ||
+      memcmp(a->bond_v, b->bond_v, 2 * a->nb * sizeof *a->bond_v) ||
+      memcmp(a->cell_start, b->cell_start, (a->nc + 1) * sizeof *a->cell_start) ||
+      memcmp(a->cell_edge, b->cell_edge, a->cell_start[a->nc] * sizeof *a->cell_edge))
+    return 0;
+  for (v = 0; v < a->nv; v++)
+    if ((int)v != b->bond_v[2 * bond] && (int)v != b->bond_v[2 * bond + 1] &&
+        a->vid[v] != b->vid[v])
+      return 0;
+  return 1;
+}
+
 /* Bitwise equality of two states (arrays, ids, counters). */
 static int identical(const vx_network *a, const vx_network *b)
 {
@@ -391,6 +410,10 @@ static int split_case(const vx_network *net0, size_t b, const char *what)
     VXT_CHECK(count_high_order(res) == 0, "no high-order vertex left");
     VXT_NEAR(vx_network_energy(res), vx_network_energy(ref), 1e-12,
              "the library's split is the test's construction (same W)");
+    if (want == VX_EVENT_T1_REVERTED)
+      VXT_CHECK(same_layout(res, net0, b) && res->tension[b] == lam,
+                "%s: split back the old way, with the old indices (the new bond is bond %zu)",
+                what, b);
     vx_network_destroy(ref);
   }
   vx_network_destroy(res);
@@ -541,6 +564,13 @@ static void auto_t1_crossing(const vx_network *net0, size_t b, const char *what)
             "%s: merged and split in one pass (t1 %zu, reverted %zu)", what, cnt.t1,
             cnt.t1_reverted);
   VXT_STATUS(vx_network_check(net), VX_OK, "invariants after merge + split across the boundary");
+  if (cnt.t1_reverted == 1) {
+    double d[2], d0[2];
+    vx__bond_vector(net, (int)b, d);
+    vx__bond_vector(net0, (int)b, d0);
+    VXT_CHECK(same_layout(net, net0, b) && d[0] * d0[0] + d[1] * d0[1] > 0,
+              "%s: split back with the old indices and the bond's old direction", what);
+  }
   for (round = 0; round < 10; round++) {
     st = relax(net, 1e-10, &rs);
     vx_topology_apply(net, &o, NULL, NULL, 0, &cnt, &changed);

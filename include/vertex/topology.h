@@ -200,6 +200,10 @@ typedef struct vx_event_counts {
  * only where a change is made (merged vertices to the bond midpoint, split
  * vertices to +-l_new/2 about the old vertex, extrusion to the centroid);
  * the caller relaxes afterwards and calls again until nothing changes.
+ * Vertex and bond indices change with the events, except that a call whose
+ * merges all split back the old way (and that made no other change) leaves
+ * the vertex and bond indices, and the bonds' directions, it found
+ * (docs/topology.md "Indices after a pass"; since 0.3).
  *
  * @param[in,out] net     Network; must pass vx_network_check().
  * @param[in]     opts    Rules; NULL means vx_topology_options_init().
