@@ -202,19 +202,23 @@ static vx_status vx__newton_solve(vx_solver *s, const double *b, double *x, size
   return VX_OK;
 }
 
-/* y = H x with H stored as its upper triangle (CSC). */
+/* y = H x with H stored as its upper triangle (CSC), each column's
+ * diagonal its last entry (vx__hessian_pattern_build): the transpose part
+ * of a column sums in a register, without a branch per entry. */
 static void vx__sym_matvec(const vx_hessian_pattern *p, const double *val, const double *x,
                            double *y)
 {
   size_t j;
   memset(y, 0, p->ndof * sizeof(double));
   for (j = 0; j < p->ndof; j++) {
-    int k;
-    for (k = p->colptr[j]; k < p->colptr[j + 1]; k++) {
+    int k, last = p->colptr[j + 1] - 1;
+    double xj = x[j], t = 0;
+    for (k = p->colptr[j]; k < last; k++) {
       int i = p->rowind[k];
-      y[i] += val[k] * x[j];
-      if ((size_t)i != j) y[j] += val[k] * x[i];
+      y[i] += val[k] * xj;
+      t += val[k] * x[i];
     }
+    y[j] += t + val[last] * xj;
   }
 }
 

@@ -41,10 +41,12 @@ vx_status vx__pc_nomem(const char *what);
 
 /* Rank of the Woodbury correction above which the caller refactors. */
 #define VX_PRECOND_MAX_RANK 96
-/* More slots to capture at once than this, and the caller refactors: 4
- * forward solves per slot cost as much as a numeric factorization at ~6
- * slots (30x30), and a fresh factor preconditions better. */
-#define VX_PRECOND_MAX_CAPTURE 6
+/* More slots to capture at once than this, and the caller refactors (a
+ * fresh factor also preconditions better). A capture's forward solves run
+ * over the nonzero rows only; at 30x30, K = 20, raising this from 6 to 12
+ * cut the factorizations per step from 0.070 to 0.053 (1.13x faster
+ * steps), and 24 cut no further (docs/performance.md section 7). */
+#define VX_PRECOND_MAX_CAPTURE 12
 
 /* Index of the current Hessian's rows in slot space (precond.c). */
 typedef struct vx__pc_rows {
