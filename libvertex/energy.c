@@ -205,60 +205,71 @@ void vx__hessian_pattern_free(vx_hessian_pattern *p)
 }
 
 
-/* where[i] = slot of entry (i, j) for the rows i of column j (set), or
- * back to -1 (clear): the slot lookup of one column, in place of a binary
- * search per entry (the pattern was rebuilt after every topology change,
- * and the searches were most of its cost). */
-static void vx__column_map(const vx_hessian_pattern *p, int j, int *where, int set)
+/* Where each vertex occurs: its cells with the position in each (one
+ * entry per occurrence; cstart/cell/pos, the cells in index order) and its
+ * bond ends (bstart/bend, 2 b + 0 for the start m of bond b, + 1 for n). */
+typedef struct vx__incidence {
+  size_t *cstart, *bstart; /* nv + 1 */
+  int *cell, *pos;         /* cell_start[nc] */
+  int *bend;               /* 2 nb */
+} vx__incidence;
+
+static void vx__incidence_free(vx__incidence *ic)
 {
-  int k;
-  for (k = p->colptr[j]; k < p->colptr[j + 1]; k++) where[p->rowind[k]] = set ? k : -1;
+  vx__free(ic->cstart);
+  vx__free(ic->bstart);
+  vx__free(ic->cell);
+  vx__free(ic->pos);
+  vx__free(ic->bend);
 }
 
-/* The slots of entries (dof[a], dof[b]) of an m x m block, row-major,
- * -1 where dof[a] > dof[b] (the lower triangle is not stored). */
-static void vx__block_slots(const vx_hessian_pattern *p, const int *dof, size_t m, int *where,
-                            int *out)
+static vx_status vx__incidence_build(const vx_network *net, vx__incidence *ic)
 {
-  size_t a, b;
-  for (b = 0; b < m; b++) {
-    vx__column_map(p, dof[b], where, 1);
-    for (a = 0; a < m; a++) out[a * m + b] = dof[a] <= dof[b] ? where[dof[a]] : -1;
-    vx__column_map(p, dof[b], where, 0);
+  size_t nv = net->nv, ne = net->cell_start[net->nc], c, k, b;
+  size_t *fill = vx__malloc_array(nv + 1, sizeof(size_t));
+  memset(ic, 0, sizeof *ic);
+  ic->cstart = vx__calloc(nv + 1, sizeof(size_t));
+  ic->bstart = vx__calloc(nv + 1, sizeof(size_t));
+  ic->cell = vx__malloc_array(ne ? ne : 1, sizeof(int));
+  ic->pos = vx__malloc_array(ne ? ne : 1, sizeof(int));
+  ic->bend = vx__malloc_array(2 * net->nb + 1, sizeof(int));
+  if (!fill || !ic->cstart || !ic->bstart || !ic->cell || !ic->pos || !ic->bend) {
+    vx__free(fill);
+    vx__incidence_free(ic);
+    return vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
   }
+  for (k = 0; k < ne; k++) ic->cstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
+  for (b = 0; b < 2 * net->nb; b++) ic->bstart[net->bond_v[b] + 1]++;
+  for (k = 0; k < nv; k++) {
+    ic->cstart[k + 1] += ic->cstart[k];
+    ic->bstart[k + 1] += ic->bstart[k];
+  }
+  memcpy(fill, ic->cstart, (nv + 1) * sizeof(size_t));
+  for (c = 0; c < net->nc; c++)
+    for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++) {
+      size_t at = fill[vx__edge_from(net, net->cell_edge[k])]++;
+      ic->cell[at] = (int)c;
+      ic->pos[at] = (int)(k - net->cell_start[c]);
+    }
+  memcpy(fill, ic->bstart, (nv + 1) * sizeof(size_t));
+  for (b = 0; b < 2 * net->nb; b++) ic->bend[fill[net->bond_v[b]]++] = (int)b;
+  vx__free(fill);
+  return VX_OK;
 }
 
 /* For every vertex w the vertices u < w that share a cell with it,
  * sorted, one list after the other in list[]; cnt[w] = 1 + their number.
- * Through the vertex -> cells incidence and a stamp per vertex (linear in
- * the pattern's size; no global sort). */
-static vx_status vx__pattern_neighbours(const vx_network *net, int *list, int *cnt)
+ * Through the incidence and a stamp per vertex (linear in the pattern's
+ * size; no global sort); seen: nv ints. */
+static void vx__pattern_neighbours(const vx_network *net, const vx__incidence *ic, int *list,
+                                   int *cnt, int *seen)
 {
-  size_t nv = net->nv, ne = net->cell_start[net->nc], c, k, w, np;
-  size_t *vstart = vx__calloc(nv + 1, sizeof(size_t));
-  size_t *fill = vx__malloc_array(nv + 1, sizeof(size_t));
-  int *vcell = vx__malloc_array(ne ? ne : 1, sizeof(int));
-  int *seen = vx__malloc_array(nv ? nv : 1, sizeof(int));
-  if (!vstart || !fill || !vcell || !seen) {
-    vx__free(vstart);
-    vx__free(fill);
-    vx__free(vcell);
-    vx__free(seen);
-    return vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
-  }
-  for (c = 0; c < net->nc; c++)
-    for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
-      vstart[vx__edge_from(net, net->cell_edge[k]) + 1]++;
-  for (k = 0; k < nv; k++) vstart[k + 1] += vstart[k];
-  memcpy(fill, vstart, (nv + 1) * sizeof(size_t));
-  for (c = 0; c < net->nc; c++)
-    for (k = net->cell_start[c]; k < net->cell_start[c + 1]; k++)
-      vcell[fill[vx__edge_from(net, net->cell_edge[k])]++] = (int)c;
+  size_t nv = net->nv, k, w, np;
   for (k = 0; k < nv; k++) seen[k] = -1;
   for (w = 0, np = 0; w < nv; w++) {
     size_t first = np, a, b, e;
-    for (a = vstart[w]; a < vstart[w + 1]; a++) {
-      size_t cc = (size_t)vcell[a];
+    for (a = ic->cstart[w]; a < ic->cstart[w + 1]; a++) {
+      size_t cc = (size_t)ic->cell[a];
       for (e = net->cell_start[cc]; e < net->cell_start[cc + 1]; e++) {
         int u = vx__edge_from(net, net->cell_edge[e]);
         if ((size_t)u >= w || seen[u] == (int)w) continue;
@@ -273,52 +284,81 @@ static vx_status vx__pattern_neighbours(const vx_network *net, int *list, int *c
     }
     cnt[w] = (int)(np - first) + 1;
   }
-  vx__free(vstart);
-  vx__free(fill);
-  vx__free(vcell);
-  vx__free(seen);
-  return VX_OK;
+}
+
+/* The slots of w's two columns in an m x m block (row-major, -1 where the
+ * row dof exceeds the column's: the lower triangle is not stored) whose
+ * local vertex j is w: row dof 2u + x of column 2w + y sits at
+ * colptr[2w + y] + 2 rank[u] + x, rank[u] the place of u in w's sorted
+ * neighbour list (w itself last). vert: the block's local vertices. */
+static void vx__column_slots(const vx_hessian_pattern *p, const int *vert, size_t m, size_t j,
+                             const int *rank, int *out)
+{
+  size_t a, y;
+  int w = vert[j];
+  for (y = 0; y < 2; y++) {
+    int col = 2 * w + (int)y, base = p->colptr[col];
+    for (a = 0; a < m; a++) {
+      int u = vert[a / 2], x = (int)(a & 1);
+      out[a * m + 2 * j + y] = 2 * u + x <= col ? base + 2 * rank[u] + x : -1;
+    }
+  }
 }
 
 /* The slots of the diagonal, of each cell's dense block (local dof
  * a = 2 i + x, row-major (2n)^2) and of each bond's 4 x 4 block in the
- * pattern p (its colptr and rowind complete, rows sorted in each column);
- * verts: room for max_sides, dof for 2 max_sides (and 4), where for ndof
- * entries of -1 (left so). */
-static void vx__pattern_slots(const vx_network *net, vx_hessian_pattern *p, int *verts, int *dof,
-                              int *where)
+ * pattern p (its colptr and rowind complete, rows sorted in each column),
+ * column by column: each vertex's columns once, for every cell and bond
+ * at it. rank: nv ints of -1 (left so); verts: room for max_sides. */
+static void vx__pattern_slots(const vx_network *net, const vx__incidence *ic, const int *list,
+                              const int *cnt, vx_hessian_pattern *p, int *rank, int *verts)
 {
-  size_t nv = net->nv, c, k;
+  size_t nv = net->nv, c, k, w, off = 0, first = 0;
   /* the diagonal is the last (largest) row of its upper column */
   for (k = 0; k < 2 * nv; k++) p->diag_slot[k] = p->colptr[k + 1] - 1;
-  {
-    size_t off = 0;
-    for (c = 0; c < net->nc; c++) {
-      size_t n = vx__cell_polygon(net, c, verts, NULL), a;
-      for (a = 0; a < 2 * n; a++) dof[a] = 2 * verts[a / 2] + (int)(a & 1);
-      p->cell_slot_start[c] = off;
-      vx__block_slots(p, dof, 2 * n, where, p->cell_slot + off);
-      off += 4 * n * n;
+  for (c = 0; c < net->nc; c++) {
+    size_t n = net->cell_start[c + 1] - net->cell_start[c];
+    p->cell_slot_start[c] = off;
+    off += 4 * n * n;
+  }
+  p->cell_slot_start[net->nc] = off;
+  for (w = 0; w < nv; w++) {
+    int t;
+    for (t = 0; t + 1 < cnt[w]; t++) rank[list[first + (size_t)t]] = t;
+    rank[w] = cnt[w] - 1;
+    for (k = ic->cstart[w]; k < ic->cstart[w + 1]; k++) {
+      size_t cc = (size_t)ic->cell[k], n = vx__cell_polygon(net, cc, verts, NULL);
+      vx__column_slots(p, verts, 2 * n, (size_t)ic->pos[k], rank,
+                       p->cell_slot + p->cell_slot_start[cc]);
     }
-    p->cell_slot_start[net->nc] = off;
+    for (k = ic->bstart[w]; k < ic->bstart[w + 1]; k++) {
+      int e = ic->bend[k], b = e / 2;
+      vx__column_slots(p, net->bond_v + 2 * b, 4, (size_t)(e & 1), rank, p->bond_slot + 16 * b);
+    }
+    for (t = 0; t + 1 < cnt[w]; t++) rank[list[first + (size_t)t]] = -1;
+    rank[w] = -1;
+    first += (size_t)(cnt[w] - 1);
   }
-  for (k = 0; k < net->nb; k++) {
-    dof[0] = 2 * net->bond_v[2 * k];
-    dof[1] = dof[0] + 1;
-    dof[2] = 2 * net->bond_v[2 * k + 1];
-    dof[3] = dof[2] + 1;
-    vx__block_slots(p, dof, 4, where, p->bond_slot + 16 * k);
-  }
+}
+
+/* (Re)size array *a of p to n elements, keeping the memory of the last
+ * build (large arrays would otherwise be mapped and faulted in anew after
+ * every topology change). 0 if out of memory (*a is then unchanged). */
+static int vx__pattern_array(void *a, size_t n, size_t size)
+{
+  void **q = a, *r = vx__realloc_array(*q, n ? n : 1, size);
+  if (!r) return 0;
+  *q = r;
+  return 1;
 }
 
 vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
 {
   size_t nv = net->nv, npairs = 0, c, k, nslots = 0;
-  int *pairs = NULL;
-  int *verts = NULL, *cnt = NULL, *dof = NULL, *where = NULL;
-  vx_status st = VX_OK;
+  int *pairs = NULL, *verts = NULL, *cnt = NULL, *rank = NULL;
+  vx__incidence ic;
+  vx_status st;
 
-  vx__hessian_pattern_free(p);
   p->nv = nv;
   p->nc = net->nc;
   p->nb = net->nb;
@@ -329,26 +369,27 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     npairs += n * (n + 1) / 2;
     nslots += 4 * n * n;
   }
+  if ((st = vx__incidence_build(net, &ic)) != VX_OK) {
+    vx__hessian_pattern_free(p);
+    return st;
+  }
   pairs = vx__malloc_array(npairs + nv, sizeof(int));
   verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
   cnt = vx__calloc(nv + 1, sizeof(int));
-  dof = vx__malloc_array(2 * p->max_sides + 4, sizeof(int));
-  where = vx__malloc_array(2 * nv + 1, sizeof(int));
-  p->colptr = vx__malloc_array(2 * nv + 1, sizeof(int));
-  p->cell_slot_start = vx__malloc_array(net->nc + 1, sizeof(size_t));
-  p->cell_slot = vx__malloc_array(nslots, sizeof(int));
-  p->bond_slot = vx__malloc_array(16 * (net->nb ? net->nb : 1), sizeof(int));
-  p->diag_slot = vx__malloc_array(2 * nv, sizeof(int));
-  p->scratch = vx__malloc_array(4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
-                                sizeof(double));
-  if (!pairs || !verts || !cnt || !dof || !where || !p->colptr || !p->cell_slot_start ||
-      !p->cell_slot || !p->bond_slot || !p->diag_slot || !p->scratch) {
+  rank = vx__malloc_array(nv + 1, sizeof(int));
+  if (!pairs || !verts || !cnt || !rank || !vx__pattern_array(&p->colptr, 2 * nv + 1, sizeof(int)) ||
+      !vx__pattern_array(&p->cell_slot_start, net->nc + 1, sizeof(size_t)) ||
+      !vx__pattern_array(&p->cell_slot, nslots, sizeof(int)) ||
+      !vx__pattern_array(&p->bond_slot, 16 * net->nb, sizeof(int)) ||
+      !vx__pattern_array(&p->diag_slot, 2 * nv, sizeof(int)) ||
+      !vx__pattern_array(&p->scratch, 4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
+                         sizeof(double))) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }
   /* for every vertex w the vertices u < w that share a cell with it
    * (npairs + nv >= their number) */
-  if ((st = vx__pattern_neighbours(net, pairs, cnt)) != VX_OK) goto done;
+  vx__pattern_neighbours(net, &ic, pairs, cnt, rank);
   /* column 2w has 2 (cnt - 1) + 1 rows, column 2w+1 has 2 (cnt - 1) + 2 */
   p->colptr[0] = 0;
   for (k = 0; k < nv; k++) {
@@ -356,8 +397,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     p->colptr[2 * k + 2] = p->colptr[2 * k + 1] + 2 * (cnt[k] - 1) + 2;
   }
   p->nnz = (size_t)p->colptr[2 * nv];
-  p->rowind = vx__malloc_array(p->nnz, sizeof(int));
-  if (!p->rowind) {
+  if (!vx__pattern_array(&p->rowind, p->nnz, sizeof(int))) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory for %zu Hessian entries", p->nnz);
     goto done;
   }
@@ -378,16 +418,16 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
       p->rowind[c1++] = (int)(2 * w + 1);
     }
   }
-  for (k = 0; k < 2 * nv; k++) where[k] = -1;
-  vx__pattern_slots(net, p, verts, dof, where);
+  for (k = 0; k < nv; k++) rank[k] = -1;
+  vx__pattern_slots(net, &ic, pairs, cnt, p, rank, verts);
   p->topology_version = net->topology_version;
   p->owner = net;
 done:
+  vx__incidence_free(&ic);
   vx__free(pairs);
   vx__free(verts);
   vx__free(cnt);
-  vx__free(dof);
-  vx__free(where);
+  vx__free(rank);
   if (st != VX_OK) vx__hessian_pattern_free(p);
   return st;
 }
