@@ -7,13 +7,18 @@
  * analyses, PCG iterations) and the event counts.
  *
  * Usage: bench_protocol [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear 0]
- *                       [--seed 1] [--no-lagged] [--pcg N] [--warm T]
+ *                       [--seed 1] [--no-lagged] [--pcg N] [--warm T] [--stationary]
  * --in runs any network file (vx_network_read(); e.g. one written by
  * examples/convert --network) instead of N x N hexagons. --warm T runs T
  * tau before the timed part (the stationary state instead of the start
  * from hexagons); rates are given per wall and per CPU second. --vs-paper
  * also runs vx_protocol_options_init_paper() on a copy of the warmed-up
- * network, tau by tau in alternation, and prints the throughput ratio. */
+ * network, tau by tau in alternation, and prints the throughput ratio.
+ * --stationary draws the starting tensions from the stationary OU law
+ * (vx_protocol_options::stationary_tensions): with --warm 30 a 30x30
+ * network then runs at the stationary T1 rate (~0.1 per cell per tau),
+ * where a warm-up of a few tau from uniform tensions has a third of it.
+ * The event counts and the T1 rate printed are those of the timed window. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,7 +77,7 @@ int main(int argc, char **argv)
   int n = 30, i, lagged = 1, reuse = 0;
   vx_ordering ordering = VX_ORDERING_AMD;
   double tol = 0, noise = VX_TABLE1_DELTA_LAMBDA, warm = 0;
-  int frozen = 0, pcg = -1, global = 0, paper = 0, vs_paper = 0;
+  int frozen = 0, pcg = -1, global = 0, paper = 0, vs_paper = 0, stationary = 0;
   vx_network *net2 = NULL;
   vx_protocol *p2 = NULL;
   double cpu2 = 0;
@@ -84,7 +89,7 @@ int main(int argc, char **argv)
   vx_protocol *p;
   vx_protocol_options o;
   vx_solver_options so;
-  vx_event_counts c;
+  vx_event_counts c, cw;
   totals tot;
   vx_status st;
   for (i = 1; i < argc; i++) {
@@ -103,11 +108,12 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--global") && i + 1 < argc) global = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--paper")) paper = 1;
     else if (!strcmp(argv[i], "--vs-paper")) vs_paper = 1;
+    else if (!strcmp(argv[i], "--stationary")) stationary = 1;
     else if (!strcmp(argv[i], "--in") && i + 1 < argc) in = argv[++i];
     else {
       printf("usage: %s [--n 30 | --in NETWORK_FILE] [--tau 100] [--shear v0] [--seed S] "
              "[--no-lagged] [--reuse-ordering] [--metis] [--tol F] [--noise DeltaLambda] "
-             "[--frozen] [--pcg N] [--warm T] [--global K] [--paper] [--vs-paper]\n", argv[0]);
+             "[--frozen] [--pcg N] [--warm T] [--stationary] [--global K] [--paper] [--vs-paper]\n", argv[0]);
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -132,6 +138,7 @@ int main(int argc, char **argv)
   if (tol > 0) so.force_tolerance = tol;
   o.delta_lambda = noise;
   o.topology = !frozen;
+  o.stationary_tensions = stationary;
   if (pcg >= 0) so.max_pcg_iterations = pcg;
   if (vx_protocol_create(&p, net, &o) != VX_OK) {
     fprintf(stderr, "%s\n", vx_last_error());
@@ -158,6 +165,7 @@ int main(int argc, char **argv)
     }
     if (shear > 0) vx_protocol_set_box(p2, VX_BOX_SIMPLE_SHEAR, shear);
   }
+  vx_protocol_counts(p, &cw);
   memset(&tot, 0, sizeof tot);
   tot.last_step = -1;
   vx_protocol_set_observer(p, count, &tot);
@@ -223,11 +231,15 @@ int main(int argc, char **argv)
          100 * tot.s_factorize / tot.s_total, 100 * tot.s_solve / tot.s_total,
          100 * (tot.s_total - tot.s_assembly - tot.s_analysis - tot.s_factorize - tot.s_solve) /
            tot.s_total);
-  printf("events: %zu T1, %zu reverted, %zu extrusions, %zu divisions (%.3f T1 per cell per "
+  /* (the counts since the start, warm-up included, then the timed window's) */
+  printf("events: %zu T1, %zu reverted, %zu extrusions, %zu divisions since the start (%.3f T1 "
+         "per cell per tau); in the timed window %zu T1, %zu reverted (%.3f T1 per cell per "
          "tau)\n",
          c.t1, c.t1_reverted, c.extrusions, c.divisions,
-         (double)c.t1 / (double)vx_network_cell_count(net) / vx_protocol_time(p));
-  /* (counts and the T1 rate include the warm-up) */
+         (double)c.t1 / (double)vx_network_cell_count(net) / vx_protocol_time(p),
+         c.t1 - cw.t1, c.t1_reverted - cw.t1_reverted,
+         (double)(c.t1 - cw.t1) / (double)vx_network_cell_count(net) /
+           (vx_protocol_time(p) - warm));
   if (p2) {
     double tp2 = (double)(int)(tau + 0.5);
     printf("paper settings (vx_protocol_options_init_paper: dt 0.01, tolerance 1e-10, global "

@@ -10,6 +10,7 @@ vx_sources = files(
   'chol_lock.c',
   'precond.c',
   'precond_io.c',
+  'precond_tree.c',
   'solver_patches.c',
   'local.c',
   'solver.c',

@@ -47,6 +47,7 @@ void vx__pc_free(vx_precond *pc, cholmod_common *cm)
 {
   vx__pc_free_rows(pc);
   vx__pc_rows_free(&pc->cur);
+  vx__pc_tree_free(&pc->tree);
   vx__free(pc->slot_vid);
   vx__free(pc->slot_pos);
   vx__free(pc->vslot);
@@ -189,6 +190,7 @@ static vx_status vx__pc_base(vx_precond *pc, cholmod_common *cm, cholmod_factor 
   vx_status st;
   pc->valid = 0;
   pc->L = L;
+  pc->tree.ready = 0;
   pc->r = 0;
   pc->log_n = 0;
   pc->cap_n = 0;
@@ -501,6 +503,11 @@ static vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double 
   size_t k, n = pc->ns;
   const int *perm = pc->L->Perm;
   double *b = pc->Bd->x;
+  if (pc->L->is_super) {
+    /* u has a few nonzeros: only their paths in the elimination tree */
+    for (k = 0; k < n; k++) x[k] = u[perm ? perm[k] : (int)k];
+    return vx__pc_forward_sparse(&pc->tree, pc->L, x);
+  }
   for (k = 0; k < n; k++) b[k] = u[perm ? perm[k] : (int)k];
   if (!vx__pc_solve2(pc, cm, CHOLMOD_L)) return vx__pc_cholmod_fail(cm, "forward solve");
   memcpy(x, pc->Xd->x, n * sizeof(double));

@@ -55,6 +55,23 @@ typedef struct vx__pc_rows {
   int *k;        /* its position in the solver's value array */
 } vx__pc_rows;
 
+/* The supernodal elimination tree of a factor, for forward solves with a
+ * sparse right-hand side (precond_tree.c); built at the first such solve
+ * after each new base. */
+typedef struct vx__pc_tree {
+  int ready;
+  size_t n, nsuper;
+  int *col_super;      /* n: supernode of each column */
+  int *parent;         /* nsuper: parent supernode, -1 at a root */
+  unsigned char *mark; /* nsuper, zero between solves */
+} vx__pc_tree;
+
+void vx__pc_tree_free(vx__pc_tree *t);
+
+/* x <- L^-1 x for a supernodal LL' factor L, visiting only the supernodes
+ * on the elimination-tree paths from x's nonzeros to the root. */
+vx_status vx__pc_forward_sparse(vx__pc_tree *t, const cholmod_factor *L, double *x);
+
 typedef struct vx_precond {
   int valid;             /* a positive definite base factor exists */
   cholmod_factor *L;     /* base factor (borrowed from the solver) */
@@ -111,6 +128,9 @@ typedef struct vx_precond {
   double *ws, *wy, *wr; /* ns each */
   size_t work_ns;
   cholmod_dense *Bd, *Xd, *Yd, *Ed;
+
+  /* the base factor's tree, for the captures' sparse forward solves */
+  vx__pc_tree tree;
 
   /* statistics */
   long captures, syncs;

@@ -2,6 +2,7 @@
  * docs/solver.md): the Woodbury-corrected inverse equals the inverse of the
  * matrix it defines, new vertices take the slots of vanished ones, and a
  * checkpoint restores it bitwise. White-box: links the internal library. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -219,8 +220,80 @@ static void test_checkpoint_with_captures(void)
   vx_network_destroy(net);
 }
 
+/* The captures' forward solve with a sparse right-hand side
+ * (precond_tree.c) against CHOLMOD's full one on the supernodal factor of
+ * a 24x24 Hessian: the same sums in another order, so equal to round-off
+ * (relative 1e-12 of the solution's largest entry; the triangular solve
+ * of a well-conditioned factor loses no more than a few digits), for unit
+ * vectors (a capture's first column) and few-row vectors (its second). */
+static void test_sparse_forward(void)
+{
+  vx_network *net;
+  cholmod_common cm;
+  cholmod_factor *L;
+  cholmod_sparse *A;
+  cholmod_dense *B, *X = NULL, *Y = NULL, *E = NULL;
+  vx_hessian_pattern pat;
+  vx__pc_tree tree;
+  vxt_rng r = {9};
+  double beta[2] = {1e-2, 0}, worst = 0, *g;
+  size_t n, b, trial, k;
+  memset(&pat, 0, sizeof pat);
+  memset(&tree, 0, sizeof tree);
+  cholmod_start(&cm);
+  cm.print = 0;
+  cm.error_handler = NULL;
+  cm.supernodal = CHOLMOD_SUPERNODAL;
+  vx_network_create_hexagonal(&net, 24, 24, NULL);
+  for (b = 0; b < net->nb; b++) vx_network_set_tension(net, b, 0.12 + 0.03 * vxt_normal(&r));
+  VXT_STATUS(vx__hessian_pattern_build(net, &pat), VX_OK, "pattern");
+  n = pat.ndof;
+  A = cholmod_allocate_sparse(n, n, pat.nnz, 1, 1, 1, CHOLMOD_REAL, &cm);
+  g = malloc(n * sizeof(double));
+  memcpy(A->p, pat.colptr, (n + 1) * sizeof(int));
+  memcpy(A->i, pat.rowind, pat.nnz * sizeof(int));
+  vx__hessian_assemble(net, &pat, A->x, g, 0);
+  L = cholmod_analyze(A, &cm);
+  VXT_CHECK(L && cholmod_factorize_p(A, beta, NULL, 0, L, &cm) && L->is_super && L->is_ll,
+            "supernodal LL' factor of H + 1e-2 I (%zu unknowns, %zu supernodes)", n,
+            L ? L->nsuper : 0);
+  B = cholmod_zeros(n, 1, CHOLMOD_REAL, &cm);
+  for (trial = 0; trial < 40; trial++) {
+    double *x = calloc(n, sizeof(double)), *bx = B->x, xmax = 0, d = 0;
+    size_t nz = trial < 20 ? 1 : 2 + trial % 7;
+    memset(bx, 0, n * sizeof(double));
+    for (k = 0; k < nz; k++) {
+      size_t i = (size_t)(vxt_uniform(&r) * (double)n) % n;
+      bx[i] = x[i] = trial < 20 ? 1 : vxt_normal(&r);
+    }
+    VXT_STATUS(vx__pc_forward_sparse(&tree, L, x), VX_OK, "sparse forward solve");
+    cholmod_solve2(CHOLMOD_L, L, B, NULL, &X, NULL, &Y, &E, &cm);
+    for (k = 0; k < n; k++) {
+      double xr = ((double *)X->x)[k];
+      if (fabs(xr) > xmax) xmax = fabs(xr);
+      if (fabs(x[k] - xr) > d) d = fabs(x[k] - xr);
+    }
+    if (d / xmax > worst) worst = d / xmax;
+    free(x);
+  }
+  VXT_CHECK(worst < 1e-12, "40 sparse right-hand sides: largest difference %.2g (relative) < 1e-12",
+            worst);
+  vx__pc_tree_free(&tree);
+  cholmod_free_dense(&B, &cm);
+  cholmod_free_dense(&X, &cm);
+  cholmod_free_dense(&Y, &cm);
+  cholmod_free_dense(&E, &cm);
+  cholmod_free_factor(&L, &cm);
+  cholmod_free_sparse(&A, &cm);
+  cholmod_finish(&cm);
+  vx__hessian_pattern_free(&pat);
+  vx_network_destroy(net);
+  free(g);
+}
+
 static const vxt_case cases[] = {
     VXT_CASE(test_woodbury),
+    VXT_CASE(test_sparse_forward),
     VXT_CASE(test_checkpoint_with_captures),
 };
 
