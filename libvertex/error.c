@@ -5,7 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
-static _Thread_local char vx_error_message[512];
+/* long enough for a failed step: its context, the cause and the solver's report */
+static _Thread_local char vx_error_message[1024];
 
 const char *vx_status_string(vx_status status)
 {

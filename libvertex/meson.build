@@ -30,6 +30,7 @@ vx_sources = files(
   'topology_layout.c',
   'topology_ops.c',
   'protocol.c',
+  'protocol_cause.c',
   'protocol_options.c',
   'checkpoint.c',
   'triangles.c',

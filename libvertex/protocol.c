@@ -728,14 +728,17 @@ vx_status vx_protocol_step(vx_protocol *p)
   mark.counts = p->counts;
   st = vx__step_attempts(p, &mark, &n);
   if (st != VX_OK) {
-    char msg[512];
+    char msg[1024], cause[512];
     snprintf(msg, sizeof msg, "%s", vx_last_error());
+    /* where the model has no state, say so (protocol_cause.c), from the
+     * failed state before it is undone */
+    vx__no_state_cause(p, cause, sizeof cause);
     if (p->snapshot) vx__swap_networks(p->net, p->snapshot);
     memcpy(p->net->tension, p->lam_saved, p->net->nb * sizeof(double));
     vx__mark_restore(p, &mark);
     return vx__fail(st, "step at t = %g failed with %d sub-steps (network restored to the last "
-                        "balanced state): %s",
-                    p->time, n, msg);
+                        "balanced state): %s%s%s",
+                    p->time, n, cause, cause[0] ? "; the solver's last report: " : "", msg);
   }
   p->step++;
   /* exactly t_origin + step dt, whatever the sub-steps summed to */

@@ -1091,7 +1091,52 @@ static void test_t1_cascade(void)
   vx_network_destroy(net);
 }
 
+/* A step that fails where the model has no balanced state says so
+ * (protocol_cause.c; the stability map's findings 1, 5, 6 in
+ * docs/reliability.md): 8x8, stationary tensions at DeltaLambda 0.06, a
+ * few tau, each failing within them in the map. The network is restored
+ * (valid) and the message names the cause before the solver's report. */
+static void no_state_point(double lambda0, double gamma, double sigma_a, vx_box_mode mode,
+                           double rate, double tau, const char *cause, const char *what)
+{
+  vx_mechanics m;
+  vx_network *net;
+  vx_protocol *p = NULL;
+  vx_protocol_options o;
+  vx_status st;
+  vx_mechanics_init(&m);
+  m.Lambda0 = lambda0;
+  m.Gamma = gamma;
+  m.Sigma_a = sigma_a;
+  VXT_CHECK(vx_network_create_hexagonal(&net, 8, 8, &m) == VX_OK, "%s: hexagons", what);
+  vx_protocol_options_init_paper(&o);
+  o.delta_lambda = 0.06;
+  o.stationary_tensions = 1;
+  o.seed = 1;
+  VXT_CHECK(vx_protocol_create(&p, net, &o) == VX_OK, "%s: protocol", what);
+  if (mode != VX_BOX_FIXED) vx_protocol_set_box(p, mode, rate);
+  st = vx_protocol_advance(p, tau);
+  VXT_CHECK(st != VX_OK && strstr(vx_last_error(), cause) != NULL,
+            "%s: fails, naming the cause (%s): %s", what, cause, vx_last_error());
+  VXT_CHECK(strstr(vx_last_error(), "the solver's last report") != NULL,
+            "%s: the solver's report follows the cause", what);
+  VXT_CHECK(vx_network_check(net) == VX_OK, "%s: network valid after the failed step", what);
+  vx_protocol_destroy(p);
+  vx_network_destroy(net);
+}
+
+static void test_no_state_causes(void)
+{
+  no_state_point(-0.3, 0, 0, VX_BOX_FIXED, 0, 1, "Gamma = 0 in every cell and the mean bond tension",
+                 "Lambda0 = -0.3, Gamma = 0");
+  no_state_point(VX_TABLE1_LAMBDA0, VX_TABLE1_GAMMA, 0.1, VX_BOX_FIXED, 0, 1,
+                 "exceeds 2 Gamma", "Sigma_a = 0.1 > 2 Gamma = 0.08");
+  no_state_point(VX_TABLE1_LAMBDA0, VX_TABLE1_GAMMA, 0, VX_BOX_PURE_SHEAR, 1, 3,
+                 "cell diameters across", "pure shear at rate 1");
+}
+
 static const vxt_case cases[] = {
+    VXT_CASE(test_no_state_causes),
     VXT_CASE(test_options_0_3),
     VXT_CASE(test_stationary_tensions),
     VXT_CASE(test_global_interval),

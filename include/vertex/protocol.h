@@ -339,7 +339,12 @@ VX_API vx_status vx_network_ou_step(vx_network *net, double lambda0, double delt
  * @return VX_OK; VX_ERR_NOT_CONVERGED (force balance failed even after
  *         sub-stepping: the network is left at the last balanced state and
  *         the time is not advanced); VX_ERR_NUMERIC; VX_ERR_NOMEM; an
- *         observer's or schedule's error status.
+ *         observer's or schedule's error status. Where the failed state
+ *         lies in a region without a balanced state (|Sigma_a| > 2 Gamma;
+ *         Gamma = 0 with a negative mean tension; a box thinned by pure
+ *         shear to ~2.5 cell diameters), vx_last_error() says so before
+ *         the solver's report (docs/reliability.md, Stability map; since
+ *         0.3).
  * @since 0.1
  */
 VX_API vx_status vx_protocol_step(vx_protocol *p);
