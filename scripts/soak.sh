@@ -12,7 +12,8 @@
 # Environment: BUILD (build directory, default build-soak; configured and
 # built here if missing), WORK (scratch directory, default a new temporary
 # directory), SOAK_RANDOM_SEED (seed of bash's $RANDOM for the kill times,
-# default the SEED argument).
+# default the SEED argument), SOAK_RSS (a file: the reference run appends
+# "time rss_kB" to it every 100 tau; docs/reliability.md).
 #
 # 1. Reference: tests/soak_run runs the noisy simple-shear protocol
 #    (DeltaLambda = 0.06, v0 = 0.02/tau) uninterrupted and saves its final
@@ -54,7 +55,7 @@ while [ "$done_kills" -lt "$kills" ]; do
   # delay uniform in [0.05, 1] * tref / (kills + 1): the kills fit in the run
   delay=$(awk -v r="$RANDOM" -v t="$tref" -v k="$kills" \
     'BEGIN { printf "%.3f", (0.05 + 0.95 * r / 32767) * t / (k + 1) }')
-  nice "$exe" "$work/run.ckpt" "$work/run.final" "$n" "$n" "$duration" "$every" "$seed" \
+  env -u SOAK_RSS nice "$exe" "$work/run.ckpt" "$work/run.final" "$n" "$n" "$duration" "$every" "$seed" \
     > "$work/run.out" 2>&1 &
   pid=$!
   sleep "$delay"
@@ -72,7 +73,7 @@ while [ "$done_kills" -lt "$kills" ]; do
   restarts=$((restarts + 1))
 done
 if [ ! -f "$work/run.final" ]; then
-  nice "$exe" "$work/run.ckpt" "$work/run.final" "$n" "$n" "$duration" "$every" "$seed" \
+  env -u SOAK_RSS nice "$exe" "$work/run.ckpt" "$work/run.final" "$n" "$n" "$duration" "$every" "$seed" \
     > "$work/run.out" 2>&1 || { echo "soak: FAIL: the resumed run failed: $(cat "$work/run.out")"; exit 1; }
 fi
 cat "$work/run.out"

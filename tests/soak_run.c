@@ -10,7 +10,11 @@
  * (SIGKILL) at any moment and started again with the same arguments. When
  * the duration is reached it saves the final state to FINAL and prints
  * "done: step N, time T, events E". Exit 0 on success, 1 on a library
- * error (message on stderr), 2 on bad arguments. */
+ * error (message on stderr), 2 on bad arguments.
+ *
+ * With SOAK_RSS=FILE in the environment it appends "time rss_kB" to FILE
+ * every 100 tau (the resident set size from /proc/self/statm; nothing on
+ * systems without it): the memory series of docs/reliability.md. */
 #define _DEFAULT_SOURCE 1
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +22,25 @@
 #include <unistd.h>
 
 #include "vertex/protocol.h"
+
+/* Append the resident set size at simulated time t to the file named by
+ * SOAK_RSS, if set and /proc/self/statm is readable. */
+static void rss_sample(double t)
+{
+  const char *path = getenv("SOAK_RSS");
+  long pages = 0, resident = 0;
+  FILE *f;
+  if (!path) return;
+  f = fopen("/proc/self/statm", "r");
+  if (!f) return;
+  if (fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = -1;
+  fclose(f);
+  if (resident < 0) return;
+  f = fopen(path, "a");
+  if (!f) return;
+  fprintf(f, "%.2f %ld\n", t, resident * (sysconf(_SC_PAGESIZE) / 1024));
+  fclose(f);
+}
 
 static int fail(const char *what)
 {
@@ -76,6 +99,7 @@ int main(int argc, char **argv)
       rc = fail("step");
       goto out;
     }
+    if ((obs.step + 1) % 10000 == 0) rss_sample(0.01 * (double)(obs.step + 1));
     if ((obs.step + 1) % every == 0 && vx_protocol_save(p, argv[1]) != VX_OK) {
       rc = fail("checkpoint");
       goto out;
