@@ -13,7 +13,10 @@
 # built here if missing), WORK (scratch directory, default a new temporary
 # directory), SOAK_RANDOM_SEED (seed of bash's $RANDOM for the kill times,
 # default the SEED argument), SOAK_RSS (a file: the reference run appends
-# "time rss_kB" to it every 100 tau; docs/reliability.md).
+# "time rss_kB" to it every 100 tau; docs/reliability.md), SOAK_TREF (seconds:
+# run the reference at the same time as the interrupted run, on another
+# core, and space the kills by this estimate of its wall time instead of
+# the measured one; halves the wall time on a machine with two free cores).
 #
 # 1. Reference: tests/soak_run runs the noisy simple-shear protocol
 #    (DeltaLambda = 0.06, v0 = 0.02/tau) uninterrupted and saves its final
@@ -44,10 +47,18 @@ rm -f "$work"/ref.ckpt "$work"/ref.final "$work"/run.ckpt "$work"/run.final
 echo "soak: ${n}x${n}, ${duration} tau, ${kills} kills, checkpoint every ${every} steps, seed ${seed}, work ${work}"
 
 t0=$(date +%s.%N)
-nice "$exe" "$work/ref.ckpt" "$work/ref.final" "$n" "$n" "$duration" "$every" "$seed"
-t1=$(date +%s.%N)
-tref=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
-echo "soak: reference run took ${tref} s"
+if [ -n "${SOAK_TREF:-}" ]; then
+  nice "$exe" "$work/ref.ckpt" "$work/ref.final" "$n" "$n" "$duration" "$every" "$seed" \
+    > "$work/ref.out" 2>&1 &
+  refpid=$!
+  tref=$SOAK_TREF
+  echo "soak: reference run started alongside (kills spaced by the estimate ${tref} s)"
+else
+  nice "$exe" "$work/ref.ckpt" "$work/ref.final" "$n" "$n" "$duration" "$every" "$seed"
+  t1=$(date +%s.%N)
+  tref=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+  echo "soak: reference run took ${tref} s"
+fi
 
 done_kills=0
 restarts=0
@@ -77,6 +88,11 @@ if [ ! -f "$work/run.final" ]; then
     > "$work/run.out" 2>&1 || { echo "soak: FAIL: the resumed run failed: $(cat "$work/run.out")"; exit 1; }
 fi
 cat "$work/run.out"
+if [ -n "${SOAK_TREF:-}" ]; then
+  wait "$refpid" || { echo "soak: FAIL: the reference run failed: $(cat "$work/ref.out")"; exit 1; }
+  t1=$(date +%s.%N)
+  echo "soak: reference run: $(cat "$work/ref.out"), $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", b - a }') s"
+fi
 ls "$work"/*.tmp.* > /dev/null 2>&1 && echo "soak: note: killed saves left temporary files: $(ls "$work"/*.tmp.* | wc -l)"
 if cmp -s "$work/ref.final" "$work/run.final"; then
   echo "soak: PASS: ${done_kills} SIGKILLs, final checkpoint identical to the uninterrupted run ($(wc -c < "$work/ref.final") bytes)"
