@@ -134,7 +134,6 @@ vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats
   size_t n = 2 * net->nv;
   if (s->A && s->pat_hash == h && s->pat.ndof == n) return VX_OK;
   s->factor_ok = 0;
-  if (s->A) cholmod_free_sparse(&s->A, &s->cm);
   s->pat_hash = 0;
   {
     /* the pattern is part of the symbolic work done once per topology */
@@ -142,9 +141,18 @@ vx_status vx__newton_prepare(vx_solver *s, const vx_network *net, vx_relax_stats
     r = vx__hessian_pattern_build(net, &s->pat);
     st->seconds_analysis += vx__now() - t0;
   }
-  if (r != VX_OK) return r;
-  s->A = cholmod_allocate_sparse(n, n, s->pat.nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
-  if (!s->A) return vx__cholmod_status(s, "cholmod_allocate_sparse");
+  if (r != VX_OK) {
+    if (s->A) cholmod_free_sparse(&s->A, &s->cm);
+    return r;
+  }
+  /* the matrix of the last pattern is reused when it is as large and has
+   * room (a fresh one of ~10^5 entries is mapped and faulted in anew) */
+  if (s->A && (s->A->nrow != n || s->A->nzmax < s->pat.nnz))
+    cholmod_free_sparse(&s->A, &s->cm);
+  if (!s->A) {
+    s->A = cholmod_allocate_sparse(n, n, s->pat.nnz + s->pat.nnz / 8, 1, 1, 1, CHOLMOD_REAL, &s->cm);
+    if (!s->A) return vx__cholmod_status(s, "cholmod_allocate_sparse");
+  }
   memcpy(s->A->p, s->pat.colptr, (n + 1) * sizeof(int));
   memcpy(s->A->i, s->pat.rowind, s->pat.nnz * sizeof(int));
   if (!s->B || s->B->nrow != n) {
