@@ -14,7 +14,7 @@
 
 /* pc->Xd = the solve `sys` (CHOLMOD_L or CHOLMOD_Lt) of pc->Bd with the
  * base factor; 1 on success. */
-static int vx__pc_solve2(vx_precond *pc, cholmod_common *cm, int sys)
+int vx__pc_solve2(vx_precond *pc, cholmod_common *cm, int sys)
 {
   return vx__chol_solve(sys, pc->L, pc->Bd, &pc->Xd, &pc->Yd, &pc->Ed, cm);
 }
@@ -84,7 +84,7 @@ vx_status vx__pc_nomem(const char *what)
 }
 
 /* A failed CHOLMOD call: out of memory is VX_ERR_NOMEM, the rest numeric. */
-static vx_status vx__pc_cholmod_fail(const cholmod_common *cm, const char *what)
+vx_status vx__pc_cholmod_fail(const cholmod_common *cm, const char *what)
 {
   if (cm->status == CHOLMOD_OUT_OF_MEMORY)
     return vx__fail(VX_ERR_NOMEM, "CHOLMOD ran out of memory in the preconditioner's %s", what);
@@ -497,23 +497,6 @@ static size_t vx__pc_cur_slots(const vx__pc_rows *cur, size_t s, int *out)
 
 /* ---- Woodbury ------------------------------------------------------------ */
 
-/* x = L^-1 P u (u in slot space, overwritten by nothing). */
-static vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double *u, double *x)
-{
-  size_t k, n = pc->ns;
-  const int *perm = pc->L->Perm;
-  double *b = pc->Bd->x;
-  if (pc->L->is_super) {
-    /* u has a few nonzeros: only their paths in the elimination tree */
-    for (k = 0; k < n; k++) x[k] = u[perm ? perm[k] : (int)k];
-    return vx__pc_forward_sparse(&pc->tree, pc->L, x);
-  }
-  for (k = 0; k < n; k++) b[k] = u[perm ? perm[k] : (int)k];
-  if (!vx__pc_solve2(pc, cm, CHOLMOD_L)) return vx__pc_cholmod_fail(cm, "forward solve");
-  memcpy(x, pc->Xd->x, n * sizeof(double));
-  return VX_OK;
-}
-
 /* LU with partial pivoting of the r x r capacitance matrix (leading
  * dimension VX_PRECOND_MAX_RANK); 0 if singular. */
 static int vx__pc_lu(vx_precond *pc)
@@ -568,20 +551,6 @@ static void vx__pc_lu_solve(const vx_precond *pc, double *x)
     for (j = i + 1; j < n; j++) x[i] -= a[i * ld + j] * x[j];
     x[i] /= a[i * ld + i];
   }
-}
-
-/* The nonzero rows of Woodbury column c. A column L^-1 P u is nonzero only
- * on the elimination-tree ancestors of u's rows (a small part of ns), and
- * its exact zeros add exactly nothing to a sum: the products with V run
- * over these rows, in ascending order, bitwise as over all of them. */
-static void vx__pc_index_column(vx_precond *pc, size_t c)
-{
-  const double *v = pc->V + c * pc->ns;
-  int *nz = pc->Vnz + c * pc->ns;
-  size_t k, m = 0;
-  for (k = 0; k < pc->ns; k++)
-    if (v[k] != 0) nz[m++] = (int)k;
-  pc->Vnz_len[c] = m;
 }
 
 /* Append one capture to the log: dof d and its target row. */

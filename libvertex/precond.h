@@ -136,6 +136,18 @@ typedef struct vx_precond {
   long captures, syncs;
 } vx_precond;
 
+/* The preconditioner's solve with its base factor (sys of cholmod_solve2,
+ * Bd -> Xd, serialized as vx__chol_solve) and the status of its failure. */
+int vx__pc_solve2(vx_precond *pc, cholmod_common *cm, int sys);
+vx_status vx__pc_cholmod_fail(const cholmod_common *cm, const char *what);
+
+/* x = L^-1 P u for the base factor (u in slot space): through the
+ * elimination tree on a supernodal factor, CHOLMOD's solve otherwise. */
+vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double *u, double *x);
+
+/* The nonzero rows of Woodbury column c (pc->Vnz, pc->Vnz_len). */
+void vx__pc_index_column(vx_precond *pc, size_t c);
+
 void vx__pc_free(vx_precond *pc, cholmod_common *cm);
 
 /* A new base: L (already factorized, owned by the caller) is the factor of

@@ -1,11 +1,12 @@
-/* Forward solves with a sparse right-hand side on a supernodal factor
- * (precond.h). A capture of the preconditioner solves L y = P u for a u
- * that is nonzero on one or a few rows; y is nonzero only on the
+/* The Woodbury columns V = L^-1 P u of the preconditioner's captures
+ * (precond.h): forward solves with a sparse right-hand side on a
+ * supernodal factor, and the nonzero rows of the result. A capture's u is
+ * nonzero on one or a few rows; y = L^-1 P u is nonzero only on the
  * elimination-tree ancestors of those rows, so the solve visits only the
  * supernodes on their paths to the root (the reach of Gilbert and Peierls,
  * by supernodes) instead of all of L. At 30x30 a full forward solve cost
  * 0.16 ms and the captures made 11% of a step (docs/performance.md
- * section 7). */
+ * section 7); through the tree 0.087 ms. */
 #include "precond.h"
 
 #include <string.h>
@@ -83,4 +84,35 @@ vx_status vx__pc_forward_sparse(vx__pc_tree *t, const cholmod_factor *L, double 
     }
   }
   return VX_OK;
+}
+
+/* x = L^-1 P u (u in slot space, overwritten by nothing). */
+vx_status vx__pc_lsolve(vx_precond *pc, cholmod_common *cm, const double *u, double *x)
+{
+  size_t k, n = pc->ns;
+  const int *perm = pc->L->Perm;
+  double *b = pc->Bd->x;
+  if (pc->L->is_super) {
+    /* u has a few nonzeros: only their paths in the elimination tree */
+    for (k = 0; k < n; k++) x[k] = u[perm ? perm[k] : (int)k];
+    return vx__pc_forward_sparse(&pc->tree, pc->L, x);
+  }
+  for (k = 0; k < n; k++) b[k] = u[perm ? perm[k] : (int)k];
+  if (!vx__pc_solve2(pc, cm, CHOLMOD_L)) return vx__pc_cholmod_fail(cm, "forward solve");
+  memcpy(x, pc->Xd->x, n * sizeof(double));
+  return VX_OK;
+}
+
+/* The nonzero rows of Woodbury column c. A column L^-1 P u is nonzero only
+ * on the elimination-tree ancestors of u's rows (a small part of ns), and
+ * its exact zeros add exactly nothing to a sum: the products with V run
+ * over these rows, in ascending order, bitwise as over all of them. */
+void vx__pc_index_column(vx_precond *pc, size_t c)
+{
+  const double *v = pc->V + c * pc->ns;
+  int *nz = pc->Vnz + c * pc->ns;
+  size_t k, m = 0;
+  for (k = 0; k < pc->ns; k++)
+    if (v[k] != 0) nz[m++] = (int)k;
+  pc->Vnz_len[c] = m;
 }
