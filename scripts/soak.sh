@@ -74,7 +74,11 @@ while [ "$done_kills" -lt "$kills" ]; do
     kill -KILL "$pid" 2>/dev/null || true
     wait "$pid" 2>/dev/null || true
     done_kills=$((done_kills + 1))
-    step=$(head -c 200 "$work/run.ckpt" 2>/dev/null | awk '$1 == "time" {print $4}' || true)
+    # the step of the last checkpoint: "step = N" (format 4) or the fourth
+    # field of the "time" line (formats 1-3)
+    step=$(head -c 400 "$work/run.ckpt" 2>/dev/null |
+      awk '$1 == "step" && $2 == "=" {print $3; exit} $1 == "time" && NF >= 4 {print $4; exit}' ||
+      true)
     echo "soak: kill $done_kills after ${delay} s (last checkpoint at step ${step:-none})"
   else
     wait "$pid" || { echo "soak: FAIL: the run failed: $(cat "$work/run.out")"; exit 1; }
