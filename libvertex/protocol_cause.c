@@ -1,5 +1,5 @@
 /* Why a failed step failed, where the model itself has no balanced state
- * (docs/reliability.md "Stability map", findings 1, 5 and 6). The solver
+ * (docs/reliability.md "Stability map", findings 1, 4, 5 and 6). The solver
  * reports a symptom (an iteration limit, an inverted cell, a pinch); these
  * are the parameter regions where the stability map showed that no
  * relaxation can succeed, each with the argument that the work function
@@ -41,7 +41,7 @@ static double vx__active_excess(const vx_network *net, size_t *cell)
 size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
 {
   const vx_network *net = p->net;
-  size_t c, b, cell;
+  size_t c, b, cell, neg = 0;
   double mean = 0, d;
   int gamma_zero = net->nc > 0;
   if (n == 0) return 0;
@@ -53,16 +53,25 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
         "and a cell drawn out along the polarity at fixed area then lowers W without bound "
         "(the boundary is |Sigma_a| = 2 Gamma; docs/reliability.md, Stability map)",
         fabs(net->mech.Sigma_a), 2 * net->cGamma[cell], cell);
+  /* Gamma = 0 everywhere and a bond of negative tension: nothing bounds a
+   * bond that pulls apart, and T1s let it lengthen; in the stability map
+   * W fell from 13.7 to -1.4e4 in a relax-and-T1 loop at frozen tensions
+   * (Lambda0 = 0.12, 2% of the bonds negative), and every such point
+   * failed while those without a negative bond ran (finding 4) */
   for (c = 0; c < net->nc && gamma_zero; c++) gamma_zero = net->cGamma[c] == 0;
-  for (b = 0; b < net->nb; b++) mean += net->tension[b];
+  for (b = 0; b < net->nb; b++) {
+    mean += net->tension[b];
+    if (net->tension[b] < net->tension[neg]) neg = b;
+  }
   mean = net->nb ? mean / (double)net->nb : 0;
-  if (gamma_zero && mean < 0)
+  if (gamma_zero && net->nb > 0 && net->tension[neg] < 0)
     return (size_t)snprintf(
         buf, n,
-        "the model has no balanced state here: Gamma = 0 in every cell and the mean bond "
-        "tension is %g < 0, so cells stretched at fixed area lower W in proportion to their "
-        "perimeter, without bound (docs/reliability.md, Stability map)",
-        mean);
+        "the model has no balanced state here: Gamma = 0 in every cell and bond %zu has the "
+        "negative tension %g (mean tension %g), and with no perimeter stiffness a bond of "
+        "negative tension lengthens without bound once T1s rearrange the cells: W has no lower "
+        "bound (docs/reliability.md, Stability map)",
+        neg, net->tension[neg], mean);
   d = net->nc ? sqrt(vx__box_area(net) / (double)net->nc) : 0;
   if (p->mode == VX_BOX_PURE_SHEAR && d > 0) {
     double thin = fmin(fabs(net->h[0]), fabs(net->h[3])) / d;

@@ -83,7 +83,7 @@ vx_status vx__protocol_options_take(const vx_protocol_options *opts, vx_protocol
 vx_status vx__protocol_new(vx_protocol **out, vx_network *net, const vx_protocol_options *o);
 
 /* The cause of a failed step where the model has no balanced state (an
- * active stress above 2 Gamma, Gamma = 0 with a negative mean tension, a
+ * active stress above 2 Gamma, Gamma = 0 with a bond of negative tension, a
  * box thinned by pure shear below ~2.5 cells), written to buf; 0 and an
  * empty buf if the failed state shows none (protocol_cause.c). */
 size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n);

@@ -1092,7 +1092,7 @@ static void test_t1_cascade(void)
 }
 
 /* A step that fails where the model has no balanced state says so
- * (protocol_cause.c; the stability map's findings 1, 5, 6 in
+ * (protocol_cause.c; the stability map's findings 1, 4, 5, 6 in
  * docs/reliability.md): 8x8, stationary tensions at DeltaLambda 0.06, a
  * few tau, each failing within them in the map. The network is restored
  * (valid) and the message names the cause before the solver's report. */
@@ -1127,8 +1127,10 @@ static void no_state_point(double lambda0, double gamma, double sigma_a, vx_box_
 
 static void test_no_state_causes(void)
 {
-  no_state_point(-0.3, 0, 0, VX_BOX_FIXED, 0, 1, "Gamma = 0 in every cell and the mean bond tension",
+  no_state_point(-0.3, 0, 0, VX_BOX_FIXED, 0, 1, "Gamma = 0 in every cell and bond",
                  "Lambda0 = -0.3, Gamma = 0");
+  no_state_point(VX_TABLE1_LAMBDA0, 0, 0, VX_BOX_FIXED, 0, 0.1, "has the negative tension",
+                 "Lambda0 = 0.12, Gamma = 0 (2% of the bonds negative)");
   no_state_point(VX_TABLE1_LAMBDA0, VX_TABLE1_GAMMA, 0.1, VX_BOX_FIXED, 0, 1,
                  "exceeds 2 Gamma", "Sigma_a = 0.1 > 2 Gamma = 0.08");
   no_state_point(VX_TABLE1_LAMBDA0, VX_TABLE1_GAMMA, 0, VX_BOX_PURE_SHEAR, 1, 3,

@@ -341,7 +341,7 @@ VX_API vx_status vx_network_ou_step(vx_network *net, double lambda0, double delt
  *         the time is not advanced); VX_ERR_NUMERIC; VX_ERR_NOMEM; an
  *         observer's or schedule's error status. Where the failed state
  *         lies in a region without a balanced state (|Sigma_a| > 2 Gamma;
- *         Gamma = 0 with a negative mean tension; a box thinned by pure
+ *         Gamma = 0 with a bond of negative tension; a box thinned by pure
  *         shear to ~2.5 cell diameters), vx_last_error() says so before
  *         the solver's report (docs/reliability.md, Stability map; since
  *         0.3).
