@@ -42,7 +42,7 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
 {
   const vx_network *net = p->net;
   size_t c, b, cell, neg = 0;
-  double mean = 0, d;
+  double d;
   int gamma_zero = net->nc > 0;
   if (n == 0) return 0;
   buf[0] = 0;
@@ -59,19 +59,16 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
    * (Lambda0 = 0.12, 2% of the bonds negative), and every such point
    * failed while those without a negative bond ran (finding 4) */
   for (c = 0; c < net->nc && gamma_zero; c++) gamma_zero = net->cGamma[c] == 0;
-  for (b = 0; b < net->nb; b++) {
-    mean += net->tension[b];
+  for (b = 0; b < net->nb; b++)
     if (net->tension[b] < net->tension[neg]) neg = b;
-  }
-  mean = net->nb ? mean / (double)net->nb : 0;
   if (gamma_zero && net->nb > 0 && net->tension[neg] < 0)
     return (size_t)snprintf(
         buf, n,
         "the model has no balanced state here: Gamma = 0 in every cell and bond %zu has the "
-        "negative tension %g (mean tension %g), and with no perimeter stiffness a bond of "
-        "negative tension lengthens without bound once T1s rearrange the cells: W has no lower "
-        "bound (docs/reliability.md, Stability map)",
-        neg, net->tension[neg], mean);
+        "negative tension %g, and with no perimeter stiffness a bond of negative tension "
+        "lengthens without bound once T1s rearrange the cells: W has no lower bound "
+        "(docs/reliability.md, Stability map)",
+        neg, net->tension[neg]);
   d = net->nc ? sqrt(vx__box_area(net) / (double)net->nc) : 0;
   if (p->mode == VX_BOX_PURE_SHEAR && d > 0) {
     double thin = fmin(fabs(net->h[0]), fabs(net->h[3])) / d;
