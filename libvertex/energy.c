@@ -341,21 +341,19 @@ static void vx__pattern_slots(const vx_network *net, const vx__incidence *ic, co
   }
 }
 
-/* (Re)size array *a of p to n elements, keeping the memory of the last
- * build (large arrays would otherwise be mapped and faulted in anew after
- * every topology change). 0 if out of memory (*a is then unchanged). */
-static int vx__pattern_array(void *a, size_t n, size_t size)
-{
-  void **q = a, *r = vx__realloc_array(*q, n ? n : 1, size);
-  if (!r) return 0;
-  *q = r;
-  return 1;
-}
+/* (Re)size the pattern array ptr to n elements (at least 1), keeping the
+ * memory of the last build (large arrays would otherwise be mapped and
+ * faulted in anew after every topology change): 1, or 0 if out of memory
+ * (ptr then unchanged). q: a void * of the caller. */
+#define VX__PATTERN_ARRAY(ptr, n, q)                                             \
+  (((q) = vx__realloc_array((ptr), (n) > 0 ? (n) : 1, sizeof *(ptr))) != NULL ? ((ptr) = (q), 1) \
+                                                                          : 0)
 
 vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p)
 {
   size_t nv = net->nv, npairs = 0, c, k, nslots = 0;
   int *pairs = NULL, *verts = NULL, *cnt = NULL, *rank = NULL;
+  void *q;
   vx__incidence ic;
   vx_status st;
 
@@ -377,13 +375,12 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
   verts = vx__malloc_array(p->max_sides ? p->max_sides : 1, sizeof(int));
   cnt = vx__calloc(nv + 1, sizeof(int));
   rank = vx__malloc_array(nv + 1, sizeof(int));
-  if (!pairs || !verts || !cnt || !rank || !vx__pattern_array(&p->colptr, 2 * nv + 1, sizeof(int)) ||
-      !vx__pattern_array(&p->cell_slot_start, net->nc + 1, sizeof(size_t)) ||
-      !vx__pattern_array(&p->cell_slot, nslots, sizeof(int)) ||
-      !vx__pattern_array(&p->bond_slot, 16 * net->nb, sizeof(int)) ||
-      !vx__pattern_array(&p->diag_slot, 2 * nv, sizeof(int)) ||
-      !vx__pattern_array(&p->scratch, 4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1,
-                         sizeof(double))) {
+  if (!pairs || !verts || !cnt || !rank || !VX__PATTERN_ARRAY(p->colptr, 2 * nv + 1, q) ||
+      !VX__PATTERN_ARRAY(p->cell_slot_start, net->nc + 1, q) ||
+      !VX__PATTERN_ARRAY(p->cell_slot, nslots, q) ||
+      !VX__PATTERN_ARRAY(p->bond_slot, 16 * net->nb, q) ||
+      !VX__PATTERN_ARRAY(p->diag_slot, 2 * nv, q) ||
+      !VX__PATTERN_ARRAY(p->scratch, 4 * p->max_sides * p->max_sides + 8 * p->max_sides + 1, q)) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory building the Hessian pattern (%zu vertices)", nv);
     goto done;
   }
@@ -397,7 +394,7 @@ vx_status vx__hessian_pattern_build(const vx_network *net, vx_hessian_pattern *p
     p->colptr[2 * k + 2] = p->colptr[2 * k + 1] + 2 * (cnt[k] - 1) + 2;
   }
   p->nnz = (size_t)p->colptr[2 * nv];
-  if (!vx__pattern_array(&p->rowind, p->nnz, sizeof(int))) {
+  if (!VX__PATTERN_ARRAY(p->rowind, p->nnz, q)) {
     st = vx__fail(VX_ERR_NOMEM, "out of memory for %zu Hessian entries", p->nnz);
     goto done;
   }

@@ -9,7 +9,9 @@
 #include "protocol_internal.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 /* Below this many mean cell diameters sqrt(A) across, a periodic box under
  * pure shear leaves no valid network: 12x12 networks failed at 1.4-1.6
@@ -38,6 +40,16 @@ static double vx__active_excess(const vx_network *net, size_t *cell)
   return worst;
 }
 
+/* Format the cause into buf; its length as written (a long one is cut). */
+static size_t vx__cause(char *buf, size_t n, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, n, fmt, ap);
+  va_end(ap);
+  return strlen(buf);
+}
+
 size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
 {
   const vx_network *net = p->net;
@@ -47,7 +59,7 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
   if (n == 0) return 0;
   buf[0] = 0;
   if (vx__active_excess(net, &cell) > 1)
-    return (size_t)snprintf(
+    return vx__cause(
         buf, n,
         "the model has no balanced state here: |Sigma_a| = %g exceeds 2 Gamma = %g (cell %zu), "
         "and a cell drawn out along the polarity at fixed area then lowers W without bound "
@@ -62,7 +74,7 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
   for (b = 0; b < net->nb; b++)
     if (net->tension[b] < net->tension[neg]) neg = b;
   if (gamma_zero && net->nb > 0 && net->tension[neg] < 0)
-    return (size_t)snprintf(
+    return vx__cause(
         buf, n,
         "the model has no balanced state here: Gamma = 0 in every cell and bond %zu has the "
         "negative tension %g, and with no perimeter stiffness a bond of negative tension "
@@ -73,7 +85,7 @@ size_t vx__no_state_cause(const vx_protocol *p, char *buf, size_t n)
   if (p->mode == VX_BOX_PURE_SHEAR && d > 0) {
     double thin = fmin(fabs(net->h[0]), fabs(net->h[3])) / d;
     if (thin < VX_CAUSE_THIN_BOX)
-      return (size_t)snprintf(
+      return vx__cause(
           buf, n,
           "the imposed deformation leaves no valid network: at pure-shear strain rho = %g the "
           "box is %.2f cell diameters across (Lx = %g, Ly = %g), so cells meet themselves "

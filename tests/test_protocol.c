@@ -1114,7 +1114,8 @@ static void no_state_point(double lambda0, double gamma, double sigma_a, vx_box_
   o.stationary_tensions = 1;
   o.seed = 1;
   VXT_CHECK(vx_protocol_create(&p, net, &o) == VX_OK, "%s: protocol", what);
-  if (mode != VX_BOX_FIXED) vx_protocol_set_box(p, mode, rate);
+  if (mode != VX_BOX_FIXED)
+    VXT_CHECK(vx_protocol_set_box(p, mode, rate) == VX_OK, "%s: box mode set", what);
   st = vx_protocol_advance(p, tau);
   VXT_CHECK(st != VX_OK && strstr(vx_last_error(), cause) != NULL,
             "%s: fails, naming the cause (%s): %s", what, cause, vx_last_error());
